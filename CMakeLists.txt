@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.20)
+project(dtplan VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Decision-theoretic planning with verified safety for human-robot interaction")
+
+# Options default to on only when dtplan is the top-level project, so that a
+# user's add_subdirectory(dtplan) builds nothing but the interface target.
+set(_dtplan_top OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_dtplan_top ON)
+endif()
+option(DTPLAN_BUILD_TESTS "Build the dtplan tests" ${_dtplan_top})
+option(DTPLAN_BUILD_EXAMPLES "Build the dtplan examples and command-line tool" ${_dtplan_top})
+option(DTPLAN_BUILD_BENCHMARKS "Build the dtplan Google Benchmark suites" OFF)
+option(DTPLAN_INSTALL "Generate the install target" ${_dtplan_top})
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)          # header-only parts: Boost.Graph algorithms
+find_package(ccd REQUIRED)                  # libccd; exported target is plain `ccd`
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(dtplan INTERFACE)
+add_library(dtplan::dtplan ALIAS dtplan)
+target_compile_features(dtplan INTERFACE cxx_std_20)
+target_include_directories(dtplan INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dtplan INTERFACE Eigen3::Eigen Boost::headers ccd nlohmann_json::nlohmann_json)
+
+if(DTPLAN_INSTALL)
+  install(DIRECTORY include/dtplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS dtplan EXPORT dtplanTargets)
+  set(DTPLAN_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/dtplan)
+  install(EXPORT dtplanTargets NAMESPACE dtplan:: DESTINATION ${DTPLAN_CMAKE_DIR})
+  configure_package_config_file(cmake/dtplanConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/dtplanConfig.cmake INSTALL_DESTINATION ${DTPLAN_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/dtplanConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/dtplanConfig.cmake ${PROJECT_BINARY_DIR}/dtplanConfigVersion.cmake
+    DESTINATION ${DTPLAN_CMAKE_DIR})
+endif()
+
+# Public benchmark models live outside the project (several carry non-commercial
+# licenses); tests that need them skip themselves when this is empty.
+set(_dtplan_default_data "")
+if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/benchmarks")
+  get_filename_component(_dtplan_default_data "${PROJECT_SOURCE_DIR}/../shared/benchmarks" ABSOLUTE)
+endif()
+set(DTPLAN_BENCHMARK_DATA "${_dtplan_default_data}" CACHE PATH "Directory of the public benchmark models (shared/benchmarks)")
+
+if(DTPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DTPLAN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(DTPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,15 @@
+find_package(benchmark REQUIRED)
+
+# One Google Benchmark executable per suite: benchmarks/<suite>.cpp -> bench_<suite>.
+file(GLOB _suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source IN LISTS _suites)
+  get_filename_component(suite ${source} NAME_WE)
+  if(suite STREQUAL "paper_tables")
+    add_executable(paper_tables ${source})
+    target_link_libraries(paper_tables PRIVATE dtplan::dtplan)
+    continue()
+  endif()
+  add_executable(bench_${suite} ${source})
+  target_link_libraries(bench_${suite} PRIVATE dtplan::dtplan benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(bench_${suite} PRIVATE DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}")
+endforeach()

@@ -1,0 +1,48 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# One test executable per group of rooms: template-heavy suites compile slowly,
+# so each group is one binary and every source file in tests/<group>/ joins it.
+# Adding a test file needs no CMake edit.
+add_library(dtplan_test_main STATIC test_main.cpp)
+target_link_libraries(dtplan_test_main PUBLIC dtplan::dtplan doctest::doctest)
+target_compile_definitions(dtplan_test_main PUBLIC
+  DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}"
+  DTPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  DTPLAN_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# GCC 12 warns falsely (maybe-uninitialized, restrict) on designated initialisers of aggregates holding strings.
+target_compile_options(dtplan_test_main PUBLIC -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
+
+set(DTPLAN_TEST_GROUPS core io solver verify robot task sim)
+foreach(group IN LISTS DTPLAN_TEST_GROUPS)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*.cpp)
+  if(_sources)
+    add_executable(test_${group} ${_sources})
+    target_link_libraries(test_${group} PRIVATE dtplan_test_main)
+    doctest_discover_tests(test_${group} TEST_PREFIX "${group}: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+endforeach()
+
+# Every public header compiles on its own: one translation unit per header.
+file(GLOB_RECURSE _headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/include/dtplan/*.hpp)
+set(_header_sources "")
+foreach(header IN LISTS _headers)
+  if(header MATCHES "/detail/")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${header}" _id)
+  set(_tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.cpp)
+  file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${header}>\n#include <${header}>  // include guard\n")
+  list(APPEND _header_sources ${_tu})
+endforeach()
+list(LENGTH _header_sources _header_count)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/main.cpp CONTENT
+  "#include <cstdio>\nint main() { std::puts(\"${_header_count} public headers each compiled alone\"); }\n")
+add_executable(test_headers ${_header_sources} ${CMAKE_CURRENT_BINARY_DIR}/headers/main.cpp)
+target_link_libraries(test_headers PRIVATE dtplan::dtplan)
+target_compile_options(test_headers PRIVATE -O0 -Wall -Wextra)
+add_test(NAME "headers: each public header compiles alone" COMMAND test_headers)
+
+add_subdirectory(package)

@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.20)
+project(dtplan_subdirectory_consumer LANGUAGES CXX)
+add_subdirectory(${DTPLAN_SOURCE_DIR} dtplan)
+if(DTPLAN_BUILD_TESTS OR DTPLAN_BUILD_EXAMPLES)
+  message(FATAL_ERROR "dtplan as a subproject must build neither tests nor examples by default")
+endif()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE dtplan::dtplan)
