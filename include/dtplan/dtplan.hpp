@@ -6,4 +6,5 @@
 #include <dtplan/discretise.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/model.hpp>
+#include <dtplan/policy.hpp>
 #include <dtplan/space.hpp>

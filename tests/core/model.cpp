@@ -224,3 +224,26 @@ TEST_CASE("sparse_dtmc: labels, rewards, initial distribution from \"init\"") {
   CHECK_THROWS_WITH_AS(sparse_dtmc(2, {0, 1, 2}, {1, 1}, {1.0, 1.0}, sparse_distribution::point(0), {{"x", state_set(3)}}),
                        doctest::Contains("wrong universe size"), error);
 }
+
+#include <dtplan/concepts/policy.hpp>
+#include <dtplan/policy.hpp>
+
+static_assert(PolicyFor<deterministic_policy, state_index>);
+static_assert(PolicyFor<randomised_policy, state_index>);
+
+TEST_CASE("tabular policies") {
+  deterministic_policy p(3, 1);
+  p.set(2, 0);
+  CHECK(action(p, 0) == 1);
+  CHECK(action(p, 2) == 0);
+  sparse_distribution mix;
+  mix.add(0, 0.3);
+  mix.add(2, 0.7);
+  const randomised_policy r({mix, sparse_distribution::point(1)});
+  CHECK(action(r, 0) == 2);
+  CHECK(action(r, 1) == 1);
+  CHECK(action(randomised_policy(p), 2) == 0);
+  sparse_distribution bad;
+  bad.add(0, 0.3);
+  CHECK_THROWS_WITH_AS(randomised_policy({bad}), doctest::Contains("randomised policy row of state 0"), error);
+}

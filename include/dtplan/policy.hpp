@@ -1,0 +1,4 @@
+#pragma once
+/// \file
+/// Module header: policies.
+#include <dtplan/policy/tabular_policy.hpp>
