@@ -2,6 +2,7 @@
 /// \file
 /// The error type of dtplan: where (file, line, column), what was expected,
 /// what was found, and a hint on how to fix it.
+#include <concepts>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -39,7 +40,10 @@ class error : public std::runtime_error {
   };
 
   explicit error(details d) : std::runtime_error(format(d)), details_(std::move(d)) {}
-  explicit error(std::string message) : error(details{.message = std::move(message)}) {}
+  /// A template, so that a braced `error({.message = ...})` can only mean `details`.
+  template <class S>
+    requires std::convertible_to<S, std::string>
+  explicit error(S&& message) : error(details{.message = std::string(std::forward<S>(message))}) {}
 
   [[nodiscard]] const std::string& message() const noexcept { return details_.message; }
   [[nodiscard]] const source_location& where() const noexcept { return details_.where; }
