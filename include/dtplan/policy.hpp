@@ -1,4 +1,5 @@
 #pragma once
 /// \file
 /// Module header: policies.
+#include <dtplan/policy/alpha_vector_policy.hpp>
 #include <dtplan/policy/tabular_policy.hpp>

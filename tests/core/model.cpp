@@ -247,3 +247,18 @@ TEST_CASE("tabular policies") {
   bad.add(0, 0.3);
   CHECK_THROWS_WITH_AS(randomised_policy({bad}), doctest::Contains("randomised policy row of state 0"), error);
 }
+
+static_assert(PolicyFor<alpha_vector_policy, sparse_distribution>);
+
+TEST_CASE("alpha_vector_policy: value and action at a belief") {
+  // Tiger after one listen: the two "open" vectors and the "listen" vector cross.
+  const alpha_vector_policy p({{.action = 1, .values = {-100, 10}}, {.action = 2, .values = {10, -100}},
+                               {.action = 0, .values = {-1, -1}}});
+  CHECK(action(p, sparse_distribution::point(1)) == 1);
+  CHECK(value(p, sparse_distribution::point(1)) == 10);
+  CHECK(action(p, sparse_distribution::uniform(2)) == 0);
+  CHECK(value(p, sparse_distribution::uniform(2)) == -1);
+  CHECK_THROWS_AS(alpha_vector_policy({}), error);
+  CHECK_THROWS_WITH_AS(alpha_vector_policy({{.action = 0, .values = {1}}, {.action = 0, .values = {1, 2}}}),
+                       doctest::Contains("wrong length"), error);
+}
