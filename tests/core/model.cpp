@@ -258,7 +258,7 @@ TEST_CASE("alpha_vector_policy: value and action at a belief") {
   CHECK(value(p, sparse_distribution::point(1)) == 10);
   CHECK(action(p, sparse_distribution::uniform(2)) == 0);
   CHECK(value(p, sparse_distribution::uniform(2)) == -1);
-  CHECK_THROWS_AS(alpha_vector_policy({}), error);
+  CHECK_THROWS_AS(alpha_vector_policy(std::vector<alpha_vector>{}), error);
   CHECK_THROWS_WITH_AS(alpha_vector_policy({{.action = 0, .values = {1}}, {.action = 0, .values = {1, 2}}}),
                        doctest::Contains("wrong length"), error);
 }
