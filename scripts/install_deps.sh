@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian packages dtplan needs, if any is missing. Idempotent and
+# quiet when everything is there. Sourced by test.sh and demo.sh.
+set -euo pipefail
+
+DTPLAN_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-graph-dev doctest-dev libccd-dev
+                 nlohmann-json3-dev libbenchmark-dev libcli11-dev)
+
+missing=()
+for pkg in "${DTPLAN_PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$pkg")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "dtplan: installing missing packages: ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
