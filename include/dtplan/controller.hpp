@@ -1,0 +1,4 @@
+#pragma once
+/// \file
+/// Module header: how the agent executes an action (ideal grid moves, Cartesian control of a chain).
+#include <dtplan/controller/ideal_controller.hpp>
