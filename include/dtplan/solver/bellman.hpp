@@ -1,0 +1,128 @@
+#pragma once
+/// \file
+/// `bellman_operator`: one-state Bellman backups over any `Mdp`, with a fast path
+/// over the row-grouped CSR arrays of a `TabularMdp`; `greedy_policy` and `start_value`.
+#include <dtplan/concepts/mdp.hpp>
+#include <dtplan/fwd.hpp>
+#include <dtplan/policy/tabular_policy.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace dtplan {
+
+/// The best action of a backup and its value.
+struct backup_result {
+  real value;
+  action_index action;
+};
+
+/// Backups (LV)(s) = max_a [R(s,a) + γ Σ_s' T(s'|s,a) V(s')] for one state at a time.
+///
+/// \tparam M an `Mdp`; when it is a `TabularMdp` the backup reads the CSR arrays through
+///   raw pointers (no virtual calls, no allocation, contiguous rows); otherwise it calls
+///   `m.transition(s, a)` and iterates the distribution it returns.
+/// The operator holds a reference to `m`, which must outlive it. Complexity of `backup(s)`:
+/// O(Σ_a |supp T(·|s,a)|). Ties between actions go to the lowest index.
+template <Mdp M>
+class bellman_operator {
+ public:
+  bellman_operator(const M& m, real discount)
+      : m_(m), num_actions_(static_cast<action_index>(m.num_actions())), discount_(discount) {
+    if constexpr (TabularMdp<M>) {
+      offsets_ = std::span<const nnz_index>(m.row_offsets()).data();
+      columns_ = std::span<const state_index>(m.columns()).data();
+      probabilities_ = std::span<const real>(m.probabilities()).data();
+      rewards_ = std::span<const real>(m.rewards()).data();
+    }
+  }
+
+  [[nodiscard]] std::size_t num_states() const { return m_.num_states(); }
+  [[nodiscard]] action_index num_actions() const noexcept { return num_actions_; }
+  [[nodiscard]] real discount() const noexcept { return discount_; }
+  [[nodiscard]] const M& model() const noexcept { return m_; }
+
+  /// Σ_s' T(s'|s,a) V(s').
+  [[nodiscard]] real expectation(state_index s, action_index a, const real* v) const {
+    if constexpr (TabularMdp<M>) {
+      const std::size_t row = std::size_t{s} * num_actions_ + a;
+      real acc = 0.0;
+      for (nnz_index k = offsets_[row], e = offsets_[row + 1]; k < e; ++k) acc += probabilities_[k] * v[columns_[k]];
+      return acc;
+    } else {
+      real acc = 0.0;
+      for (auto [next, p] : m_.transition(s, a)) acc += p * v[next];
+      return acc;
+    }
+  }
+
+  [[nodiscard]] real reward(state_index s, action_index a) const {
+    if constexpr (TabularMdp<M>)
+      return rewards_[std::size_t{s} * num_actions_ + a];
+    else
+      return static_cast<real>(m_.reward(s, a));
+  }
+
+  /// Q(s, a) = R(s,a) + γ Σ_s' T(s'|s,a) V(s').
+  [[nodiscard]] real q(state_index s, action_index a, const real* v) const {
+    return reward(s, a) + discount_ * expectation(s, a, v);
+  }
+
+  /// max_a Q(s, a) and its argmax.
+  [[nodiscard]] backup_result backup(state_index s, const real* v) const {
+    backup_result best{-std::numeric_limits<real>::infinity(), 0};
+    for (action_index a = 0; a < num_actions_; ++a) {
+      const real value = q(s, a, v);
+      if (value > best.value) best = {value, a};
+    }
+    if (!(best.value > -std::numeric_limits<real>::infinity())) best.value = q(s, 0, v);  // NaN propagates
+    return best;
+  }
+
+ private:
+  const M& m_;
+  action_index num_actions_;
+  real discount_;
+  const nnz_index* offsets_ = nullptr;
+  const state_index* columns_ = nullptr;
+  const real* probabilities_ = nullptr;
+  const real* rewards_ = nullptr;
+};
+
+/// The policy greedy with respect to `values` (lowest action index on ties). O(nnz).
+template <Mdp M>
+[[nodiscard]] deterministic_policy greedy_policy(const M& m, std::span<const real> values) {
+  const bellman_operator<M> op(m, static_cast<real>(m.discount()));
+  deterministic_policy pi(m.num_states(), 0);
+  for (state_index s = 0; s < m.num_states(); ++s) pi.set(s, op.backup(s, values.data()).action);
+  return pi;
+}
+
+/// ‖LV − V‖∞, the Bellman residual of `values` under discount `discount`. O(nnz).
+template <Mdp M>
+[[nodiscard]] real bellman_residual(const M& m, std::span<const real> values, real discount) {
+  const bellman_operator<M> op(m, discount);
+  real r = 0.0;
+  for (state_index s = 0; s < m.num_states(); ++s) {
+    const real d = op.backup(s, values.data()).value - values[s];
+    r = d > r ? d : (-d > r ? -d : r);
+  }
+  return r;
+}
+
+/// The value of the start: Σ_s b0(s) V(s) when the model has a start distribution
+/// (`initial_distribution()`), else V(initial_state()).
+template <Mdp M>
+[[nodiscard]] real start_value(const M& m, std::span<const real> values) {
+  if constexpr (requires { m.initial_distribution(); }) {
+    real acc = 0.0;
+    for (auto [s, p] : m.initial_distribution()) acc += p * values[s];
+    return acc;
+  } else {
+    return values[m.initial_state()];
+  }
+}
+
+}  // namespace dtplan

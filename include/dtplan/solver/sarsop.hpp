@@ -1,0 +1,398 @@
+#pragma once
+/// \file
+/// `solve(sarsop{...}, m)`: a point-based POMDP solver after SARSOP (Kurniawati, Hsu
+/// and Lee, RSS 2008), with a sound lower and a sound upper bound at b0.
+///
+/// - Bounds: the lower bound is a set Γ of alpha vectors, started from the blind
+///   policies; every vector added is the value of a conditional plan, so
+///   L(b) = max_α α·b ≤ V*(b). The upper bound is the sawtooth over points backed up
+///   from the FIB corner values (and min'ed with FIB itself).
+/// - Sampling: trials descend from b0 in a belief tree, choosing the action with the
+///   largest upper Q value and the observation with the largest weighted excess
+///   uncertainty P(o|b,a)·[U(τ) − L(τ) − ε γ^{-(t+1)}]; a trial stops at depth t when
+///   U(b) − L(b) ≤ ε γ^{-t} or by SARSOP's selective-deepening rule with the target
+///   levels L′, U′ propagated down the path (predicted value V̂ = U(b): no binning
+///   predictor). ε is `trial_improvement` × the current gap at b0 (as in APPL/ZMDP).
+/// - Backups of both bounds at every node of the path, deepest first.
+/// - Pruning: alpha vectors that are not the best at any sampled belief are removed
+///   when Γ has grown by `prune_growth`; dominated sawtooth points likewise.
+/// - Stops when U(b0) − L(b0) ≤ precision (`gap_reached`), or at the time or trial
+///   limit with the best bounds so far (`time_limit`, `iteration_limit`).
+#include <dtplan/concepts/pomdp.hpp>
+#include <dtplan/core/progress.hpp>
+#include <dtplan/core/solver_status.hpp>
+#include <dtplan/core/stop_criteria.hpp>
+#include <dtplan/fwd.hpp>
+#include <dtplan/policy/alpha_vector_policy.hpp>
+#include <dtplan/solver/belief.hpp>
+#include <dtplan/solver/point_based_result.hpp>
+#include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/sawtooth_bound.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <limits>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace dtplan {
+
+/// Options of the SARSOP-like solver.
+struct sarsop {
+  real precision = 1e-3;                  ///< target gap U(b0) − L(b0), SARSOP's default
+  double timeout_s = std::numeric_limits<double>::infinity();  ///< wall-clock limit, bounds included
+  stop_criteria stop{};                   ///< further limits (trials via iteration_limit); composes with the above
+  real trial_improvement = 0.5;           ///< ε of a trial as a fraction of the current gap at b0
+  real prune_growth = 1.5;                ///< prune Γ once it has grown by this factor since the last prune
+  std::size_t max_depth = 2000;           ///< trials never go deeper
+  double progress_interval_s = 1.0;       ///< seconds between progress reports (stage "sarsop")
+  progress_callback progress{};
+  bound_options bounds{};                 ///< for the blind, QMDP and FIB initial bounds
+};
+
+/// A SARSOP-style progress line: time, trials, backups, L, U, gap, #alpha vectors, #beliefs.
+[[nodiscard]] inline std::string sarsop_progress_line(const progress_report& r) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, " %-8.2f %-8zu %-9zu %-12.6g %-12.6g %-12.6g %-8zu %-8zu", r.elapsed_s,
+                r.iteration, r.backups, r.lower, r.upper, r.upper - r.lower, r.size, r.points);
+  return buf;
+}
+/// The header above `sarsop_progress_line`s.
+[[nodiscard]] inline std::string sarsop_progress_header() {
+  return " Time     #Trial   #Backup   LBound       UBound       Precision    #Alphas  #Beliefs";
+}
+
+namespace detail {
+
+/// The solver state of one SARSOP run: belief tree, Γ, sawtooth bound.
+template <TabularPomdp M>
+class sarsop_engine {
+ public:
+  sarsop_engine(const sarsop& opt, const M& m)
+      : opt_(opt), m_(m), updater_(m), gamma_(m.discount()), w_(m.num_states()), alpha_for_obs_(m.num_observations()) {}
+
+  point_based_result run() {
+    stopwatch clock;
+    const stop_criteria stop = opt_.stop | time_limit{opt_.timeout_s};
+    require_discounted(m_, "SARSOP");
+    gamma_ = m_.discount();
+    alphas_ = blind_lower_bound(m_, opt_.bounds);
+    q_bound fib = fib_upper_bound(m_, opt_.bounds);
+    auto corners = fib.state_values();
+    upper_ = sawtooth_bound(std::move(corners), std::move(fib));
+    root_ = node_for(initial_belief(m_));
+    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
+    upper_prune_at_ = 256;
+
+    point_based_result out;
+    double next_report = 0.0;
+    std::size_t stalled = 0;
+    real last_l = lower(root_), last_u = upper(root_);
+    while (true) {
+      const real l = lower(root_), u = upper(root_);
+      const double t = clock.seconds();
+      if (opt_.progress && t >= next_report) {
+        report(t, l, u);
+        next_report = t + opt_.progress_interval_s;
+      }
+      if (u - l <= opt_.precision) {
+        out.status = solver_status::gap_reached;
+        break;
+      }
+      if (auto s = stop.reached(trials_, t, u - l)) {
+        out.status = *s;
+        break;
+      }
+      if (l > last_l || u < last_u) stalled = 0, last_l = l, last_u = u;
+      // Round-off can leave a gap that no backup closes; stop rather than spin.
+      if (++stalled > 20000) {
+        out.status = solver_status::iteration_limit;
+        break;
+      }
+      trial(u - l);
+      ++trials_;
+      if (alphas_.size() >= prune_at_) prune_alphas();
+      if (upper_.num_points() >= upper_prune_at_) {
+        upper_.prune();
+        ++upper_version_;
+        upper_prune_at_ = std::max<std::size_t>(256, 2 * upper_.num_points());
+      }
+    }
+    out.lower = lower(root_);
+    out.upper = upper(root_);
+    out.time_s = clock.seconds();
+    if (opt_.progress) report(out.time_s, out.lower, out.upper);
+    out.iterations = trials_;
+    out.backups = backups_;
+    out.beliefs = expanded_;
+    out.upper_points = upper_.num_points();
+    out.policy = alpha_vector_policy(std::move(alphas_));
+    return out;
+  }
+
+ private:
+  struct child {
+    observation_index observation;
+    real probability;
+    std::uint32_t node;
+  };
+  struct branch {
+    real reward = 0.0;  ///< R(b, a)
+    std::vector<child> children;
+  };
+  struct node {
+    belief b;
+    std::vector<branch> branches;  ///< per action, once expanded
+    real lower = 0.0, upper = 0.0;
+    std::uint64_t lower_epoch = ~std::uint64_t{0};
+    std::size_t lower_checked = 0;  ///< alphas_[0 .. lower_checked) scanned in this epoch
+    std::uint32_t best_alpha = 0;
+    std::uint64_t upper_version = ~std::uint64_t{0};
+  };
+
+  void report(double t, real l, real u) {
+    progress_report r;
+    r.stage = "sarsop";
+    r.iteration = trials_;
+    r.elapsed_s = t;
+    r.lower = l;
+    r.upper = u;
+    r.residual = u - l;
+    r.size = alphas_.size();
+    r.backups = backups_;
+    r.points = expanded_;
+    opt_.progress(r);
+  }
+
+  static std::uint64_t hash_belief(const belief& b) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (auto [s, p] : b) {
+      h = (h ^ s) * 1099511628211ull;
+      h = (h ^ static_cast<std::uint64_t>(std::llround(p * 1e9))) * 1099511628211ull;
+    }
+    return h;
+  }
+  static bool same_belief(const belief& a, const belief& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a.index(k) != b.index(k) || std::abs(a.probability(k) - b.probability(k)) > 1e-12) return false;
+    return true;
+  }
+
+  std::uint32_t node_for(belief b) {
+    const auto h = hash_belief(b);
+    auto& bucket = index_[h];
+    for (auto id : bucket)
+      if (same_belief(nodes_[id].b, b)) return id;
+    const auto id = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back(node{});
+    nodes_.back().b = std::move(b);
+    bucket.push_back(id);
+    return id;
+  }
+
+  real lower(std::uint32_t id) {
+    node& n = nodes_[id];
+    if (n.lower_epoch != epoch_) {
+      n.lower_epoch = epoch_;
+      n.lower_checked = 0;
+      n.lower = -std::numeric_limits<real>::infinity();
+    }
+    for (std::size_t k = n.lower_checked; k < alphas_.size(); ++k) {
+      const real v = alphas_[k].dot(n.b);
+      if (v > n.lower) n.lower = v, n.best_alpha = static_cast<std::uint32_t>(k);
+    }
+    n.lower_checked = alphas_.size();
+    return n.lower;
+  }
+
+  real upper(std::uint32_t id) {
+    node& n = nodes_[id];
+    if (n.upper_version != upper_version_) {
+      n.upper = upper_.value(n.b);
+      n.upper_version = upper_version_;
+    }
+    return n.upper;
+  }
+
+  void expand(std::uint32_t id) {
+    if (!nodes_[id].branches.empty()) return;
+    ++expanded_;
+    const std::size_t na = m_.num_actions();
+    std::vector<branch> branches(na);
+    for (std::size_t a = 0; a < na; ++a) {
+      real r = 0.0;
+      for (auto [s, p] : nodes_[id].b) r += p * m_.reward(s, static_cast<action_index>(a));
+      branches[a].reward = r;
+      updater_.successors(nodes_[id].b, static_cast<action_index>(a), successors_);
+      for (auto& sc : successors_) {
+        const auto c = node_for(std::move(sc.next));
+        branches[a].children.push_back({sc.observation, sc.probability, c});
+      }
+    }
+    nodes_[id].branches = std::move(branches);
+  }
+
+  real q_lower(std::uint32_t id, std::size_t a) {
+    const branch& br = nodes_[id].branches[a];
+    real v = 0.0;
+    for (const auto& c : br.children) v += c.probability * lower(c.node);
+    return br.reward + gamma_ * v;
+  }
+  real q_upper(std::uint32_t id, std::size_t a) {
+    const branch& br = nodes_[id].branches[a];
+    real v = 0.0;
+    for (const auto& c : br.children) v += c.probability * upper(c.node);
+    return br.reward + gamma_ * v;
+  }
+
+  void trial(real root_gap) {
+    const real eps = opt_.trial_improvement * root_gap;
+    path_.clear();
+    std::uint32_t id = root_;
+    real target_l = lower(root_);
+    real target_u = target_l + eps;
+    real scale = 1.0;  // γ^{-t}
+    for (std::size_t t = 0;; ++t) {
+      const real l = lower(id), u = upper(id);
+      if (u - l <= eps * scale) break;
+      if (t > 0 && u <= target_l && u <= std::max(target_u, l + eps * scale)) break;
+      if (t >= opt_.max_depth) break;
+      expand(id);
+      const std::size_t na = m_.num_actions();
+      std::size_t best_a = 0;
+      real best_qu = -std::numeric_limits<real>::infinity(), best_ql = best_qu;
+      for (std::size_t a = 0; a < na; ++a) {
+        const real qu = q_upper(id, a);
+        if (qu > best_qu) best_qu = qu, best_a = a;
+        best_ql = std::max(best_ql, q_lower(id, a));
+      }
+      const real l2 = std::max(target_l, best_ql);
+      const real u2 = std::max(target_u, best_ql + eps * scale);
+      const branch& br = nodes_[id].branches[best_a];
+      if (br.children.empty()) break;
+      std::size_t best_o = 0;
+      real best_excess = -std::numeric_limits<real>::infinity();
+      for (std::size_t k = 0; k < br.children.size(); ++k) {
+        const auto& c = br.children[k];
+        const real x = c.probability * (upper(c.node) - lower(c.node) - eps * scale / gamma_);
+        if (x > best_excess) best_excess = x, best_o = k;
+      }
+      path_.push_back(id);
+      real others_l = 0.0, others_u = 0.0;
+      for (std::size_t k = 0; k < br.children.size(); ++k)
+        if (k != best_o) {
+          others_l += br.children[k].probability * lower(br.children[k].node);
+          others_u += br.children[k].probability * upper(br.children[k].node);
+        }
+      const real p = br.children[best_o].probability;
+      target_l = (l2 - br.reward - gamma_ * others_l) / (gamma_ * p);
+      target_u = (u2 - br.reward - gamma_ * others_u) / (gamma_ * p);
+      id = br.children[best_o].node;
+      scale /= gamma_;
+    }
+    for (auto it = path_.rbegin(); it != path_.rend(); ++it) {
+      backup_lower(*it);
+      backup_upper(*it);
+      ++backups_;
+    }
+  }
+
+  /// Adds the best one-step-lookahead alpha vector at the node when it raises L there.
+  void backup_lower(std::uint32_t id) {
+    expand(id);
+    const std::size_t na = m_.num_actions();
+    const real current = lower(id);
+    std::size_t best_a = 0;
+    real best_v = -std::numeric_limits<real>::infinity();
+    for (std::size_t a = 0; a < na; ++a) {
+      const real v = q_lower(id, a);
+      if (v > best_v) best_v = v, best_a = a;
+    }
+    if (!(best_v > current + 1e-12 * (1.0 + std::abs(current)))) return;
+    // α_{a,o}: the best vector at each successor; at impossible observations any vector
+    // will do (it weighs only states outside the support), so take the one best at b.
+    const auto a = static_cast<action_index>(best_a);
+    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), nodes_[id].best_alpha);
+    for (const auto& c : nodes_[id].branches[best_a].children) {
+      (void)lower(c.node);
+      alpha_for_obs_[c.observation] = nodes_[c.node].best_alpha;
+    }
+    const std::size_t ns = m_.num_states();
+    for (std::size_t s2 = 0; s2 < ns; ++s2) {
+      real x = 0.0;
+      for (auto [o, q] : m_.observation(a, static_cast<state_index>(s2))) x += q * alphas_[alpha_for_obs_[o]].values[s2];
+      w_[s2] = x;
+    }
+    alpha_vector alpha;
+    alpha.action = a;
+    alpha.values.resize(ns);
+    for (std::size_t s = 0; s < ns; ++s) {
+      real x = 0.0;
+      for (auto [s2, t] : m_.transition(static_cast<state_index>(s), a)) x += t * w_[s2];
+      alpha.values[s] = m_.reward(static_cast<state_index>(s), a) + gamma_ * x;
+    }
+    alphas_.push_back(std::move(alpha));
+  }
+
+  void backup_upper(std::uint32_t id) {
+    expand(id);
+    const std::size_t na = m_.num_actions();
+    real best = -std::numeric_limits<real>::infinity();
+    for (std::size_t a = 0; a < na; ++a) best = std::max(best, q_upper(id, a));
+    if (best < upper(id) - 1e-12 * (1.0 + std::abs(best)))
+      if (upper_.add(nodes_[id].b, best)) ++upper_version_;
+  }
+
+  /// Keeps the vectors that are best at some expanded belief (and the root's).
+  void prune_alphas() {
+    std::vector<unsigned char> used(alphas_.size(), 0);
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
+      if (!nodes_[id].branches.empty() || id == root_) {
+        (void)lower(id);
+        used[nodes_[id].best_alpha] = 1;
+      }
+    std::vector<alpha_vector> kept;
+    for (std::size_t k = 0; k < alphas_.size(); ++k)
+      if (used[k]) kept.push_back(std::move(alphas_[k]));
+    alphas_ = std::move(kept);
+    ++epoch_;
+    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
+  }
+
+  const sarsop& opt_;
+  const M& m_;
+  belief_updater<M> updater_;
+  real gamma_;
+  std::vector<alpha_vector> alphas_;
+  sawtooth_bound upper_;
+  std::deque<node> nodes_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;
+  std::uint32_t root_ = 0;
+  std::uint64_t epoch_ = 0, upper_version_ = 0;
+  std::size_t trials_ = 0, backups_ = 0, expanded_ = 0, prune_at_ = 0, upper_prune_at_ = 0;
+  std::vector<std::uint32_t> path_;
+  std::vector<belief_successor> successors_;
+  std::vector<real> w_;
+  std::vector<std::uint32_t> alpha_for_obs_;
+};
+
+}  // namespace detail
+
+/// Solves a discounted tabular POMDP from its start belief with SARSOP-like sampling.
+/// \tparam M a `TabularPomdp` (e.g. `sparse_pomdp`).
+/// \returns the alpha-vector policy, L(b0) ≤ V*(b0) ≤ U(b0), and why it stopped.
+/// Throws `error` when γ = 1 (see `require_discounted`).
+/// Complexity per trial step: O(|A|·|O|·(|Γ| + #points)·nnz(b)) for the bounds at the
+/// children, plus O(nnz(T_a) + nnz(O_a)) per alpha vector built.
+template <TabularPomdp M>
+[[nodiscard]] point_based_result solve(const sarsop& opt, const M& m) {
+  detail::sarsop_engine<M> engine(opt, m);
+  return engine.run();
+}
+
+}  // namespace dtplan

@@ -1,0 +1,253 @@
+#pragma once
+/// \file
+/// `solve(value_iteration{...}, m)`: Jacobi or Gauss–Seidel value iteration with a sound
+/// stopping rule (McQueen's bounds), for any `Mdp`, fast over the CSR arrays of a `TabularMdp`.
+///
+/// ## The stopping rule and its proof (0 < γ < 1)
+///
+/// L is the Bellman operator, (LV)(s) = max_a [R(s,a) + γ Σ_s' T(s'|s,a) V(s')]. It is monotone
+/// (V ≤ W ⇒ LV ≤ LW) and shifts constants by γ: L(V + c·1) = LV + γc. Let V' = LV and
+/// d = V' − V, with d_min ≤ d(s) ≤ d_max. Then V' ≤ V + d_max, so L V' ≤ L(V + d_max) = V' + γ d_max,
+/// and by induction Lⁿ V ≤ V' + (γ + … + γⁿ⁻¹) d_max. Lⁿ V → V* (L is a γ-contraction), hence
+///     V' + γ/(1−γ)·d_min ≤ V* ≤ V' + γ/(1−γ)·d_max      (McQueen's bounds; the lower one likewise).
+/// Jacobi sweeps compute V' = LV exactly, so after every sweep the solver knows an interval of width
+/// w = γ/(1−γ)(d_max − d_min) around V*. It stops when w ≤ 2ε and returns the midpoint
+/// V' + γ/(1−γ)(d_min + d_max)/2, whose error is at most w/2 ≤ ε: `bound` = w/2.
+/// The residual rule ‖d‖∞ ≤ ε(1−γ)/(2γ) is the special case d_min = −d_max; on well-mixing models the span
+/// d_max − d_min shrinks much faster than ‖d‖∞, so this rule stops far earlier.
+///
+/// Gauss–Seidel sweeps update V in place in state order: V' = GV. G is monotone, has V* as its fixed
+/// point, and for c ≥ 0, V ≤ W ≤ V + c ⇒ GW ≤ GV + γc (by induction along the sweep: each input of state s
+/// is raised by at most c — old values — or γc — values already updated). The constant-shift identity
+/// holds only as this inequality, so the bounds become one-sided: with d = GV − V,
+///     V' + γ/(1−γ)·min(d_min, 0) ≤ V* ≤ V' + γ/(1−γ)·max(d_max, 0),
+/// by the same induction. The solver uses these for Gauss–Seidel (never McQueen's two-sided form).
+///
+/// The returned policy π is the greedy action of the last sweep. With L_π V = V' (Jacobi) the same
+/// argument for the fixed-policy operator L_π gives V_π ≥ V' + γ/(1−γ) d_min, the lower end of the
+/// interval, so V* − V_π ≤ w ≤ 2ε: π is 2ε-optimal (Gauss–Seidel: likewise with G_π).
+/// The bounds are exact in real arithmetic; floating-point rounding adds a few ulp of ‖V‖∞.
+///
+/// ## Undiscounted models (γ = 1)
+///
+/// L is no contraction, and a small residual says nothing about the error. The solver first finds the
+/// absorbing states (`analyse_absorption`). When every policy reaches them with probability 1 (a
+/// stochastic-shortest-path model in which all policies are proper), it sweeps until ‖d‖∞ ≤ ε·1e-3, then
+/// certifies: it evaluates the greedy policy exactly (sparse LU) and improves it until no action improves
+/// any state (policy iteration, which terminates at V* for such models); `bound` is then the Bellman
+/// residual of the exact values, i.e. rounding. When some policy can avoid the absorbing states forever,
+/// no certificate is possible (total reward may be unbounded, and L may have many fixed points): the solver
+/// runs until a limit or an exact fixed point and returns that limit's status with `bound` = ∞. It never
+/// reports `converged` without a guarantee.
+#include <dtplan/concepts/mdp.hpp>
+#include <dtplan/core/error.hpp>
+#include <dtplan/core/progress.hpp>
+#include <dtplan/core/solver_status.hpp>
+#include <dtplan/core/stop_criteria.hpp>
+#include <dtplan/fwd.hpp>
+#include <dtplan/policy/tabular_policy.hpp>
+#include <dtplan/solver/absorption.hpp>
+#include <dtplan/solver/bellman.hpp>
+#include <dtplan/solver/mdp_solution.hpp>
+#include <dtplan/solver/policy_evaluation.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dtplan {
+
+/// The order in which a value-iteration sweep updates the states.
+enum class sweep_order {
+  jacobi,        ///< V_{k+1} = L V_k from a copy: two-sided McQueen bounds
+  gauss_seidel,  ///< in place, in state order: faster propagation, one-sided bounds
+};
+
+/// Value iteration. `solve(value_iteration{.epsilon = 1e-6}, m)`.
+struct value_iteration {
+  real epsilon = 1e-6;                      ///< on `converged`, ‖values − V*‖∞ ≤ epsilon
+  sweep_order order = sweep_order::jacobi;  ///< Jacobi or Gauss–Seidel sweeps
+  std::optional<real> discount{};           ///< overrides `m.discount()` when set
+  std::size_t max_iterations = 1'000'000;   ///< sweeps
+  stop_criteria stop{};                     ///< time / iteration / gap limits (gap: on `bound`)
+  std::span<const real> initial_values{};   ///< V₀ (empty: zero); any vector is sound
+  progress_callback progress{};             ///< called after every sweep when set
+};
+
+namespace detail {
+
+struct sweep_stats {
+  real d_min = std::numeric_limits<real>::infinity();
+  real d_max = -std::numeric_limits<real>::infinity();
+};
+
+/// One Jacobi sweep: next = L(current), greedy actions into `actions`. No allocation.
+template <Mdp M>
+sweep_stats jacobi_sweep(const bellman_operator<M>& op, const real* current, real* next, action_index* actions,
+                         std::size_t n) {
+  sweep_stats st;
+  for (state_index s = 0; s < n; ++s) {
+    const backup_result b = op.backup(s, current);
+    next[s] = b.value;
+    actions[s] = b.action;
+    const real d = b.value - current[s];
+    st.d_min = std::min(st.d_min, d);
+    st.d_max = std::max(st.d_max, d);
+    if (std::isnan(d)) st.d_min = st.d_max = d;
+  }
+  return st;
+}
+
+/// One Gauss–Seidel sweep in place. No allocation.
+template <Mdp M>
+sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, real* values, action_index* actions, std::size_t n) {
+  sweep_stats st;
+  for (state_index s = 0; s < n; ++s) {
+    const backup_result b = op.backup(s, values);
+    const real d = b.value - values[s];
+    values[s] = b.value;
+    actions[s] = b.action;
+    st.d_min = std::min(st.d_min, d);
+    st.d_max = std::max(st.d_max, d);
+    if (std::isnan(d)) st.d_min = st.d_max = d;
+  }
+  return st;
+}
+
+inline real checked_discount(std::optional<real> override_discount, real model_discount) {
+  const real g = override_discount ? *override_discount : model_discount;
+  if (!(g > 0.0 && g <= 1.0))
+    throw error({.message = "invalid discount", .expected = "a discount in (0, 1]", .found = std::to_string(g)});
+  return g;
+}
+
+inline void check_epsilon(real epsilon) {
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon))
+    throw error({.message = "invalid epsilon", .expected = "a positive finite error bound",
+                 .found = std::to_string(epsilon)});
+}
+
+template <Mdp M>
+std::vector<real> initial_vector(const M& m, std::span<const real> initial) {
+  const std::size_t n = m.num_states();
+  if (initial.empty()) return std::vector<real>(n, 0.0);
+  if (initial.size() != n)
+    throw error({.message = "initial values do not fit the model", .expected = std::to_string(n) + " values",
+                 .found = std::to_string(initial.size())});
+  return {initial.begin(), initial.end()};
+}
+
+/// γ = 1 with all policies proper: improves `pi` with exact evaluations until no action
+/// improves any state. Returns the number of improvement steps; `values` holds V_π.
+template <Mdp M>
+std::size_t certify_by_policy_iteration(const M& m, const bellman_operator<M>& op, deterministic_policy& pi,
+                                        std::vector<real>& values, std::size_t max_steps) {
+  std::size_t steps = 0;
+  for (;;) {
+    values = evaluate_policy(m, pi, op.discount());
+    ++steps;
+    bool changed = false;
+    for (state_index s = 0; s < values.size(); ++s) {
+      const backup_result b = op.backup(s, values.data());
+      const real tolerance = 1e-12 * (1.0 + std::abs(values[s]));
+      if (b.action != pi[s] && b.value > values[s] + tolerance) pi.set(s, b.action), changed = true;
+    }
+    if (!changed || steps >= max_steps) return steps;
+  }
+}
+
+}  // namespace detail
+
+/// Solves `m` by value iteration; see the file comment for the stopping rule and its proof.
+///
+/// \tparam M any `Mdp`; a `TabularMdp` takes the CSR fast path.
+/// Complexity: O(nnz) per sweep; memory: two value vectors (one for Gauss–Seidel) and one action
+/// per state beyond the model. Throws `error` on an invalid epsilon, discount or initial vector.
+template <Mdp M>
+[[nodiscard]] mdp_solution solve(const value_iteration& cfg, const M& m) {
+  const stopwatch clock;
+  detail::check_epsilon(cfg.epsilon);
+  const real g = detail::checked_discount(cfg.discount, static_cast<real>(m.discount()));
+  const std::size_t n = m.num_states();
+  const bellman_operator<M> op(m, g);
+  const stop_criteria stop = cfg.stop | iteration_limit{cfg.max_iterations};
+  const bool jacobi = cfg.order == sweep_order::jacobi;
+
+  mdp_solution out;
+  std::vector<real> values = detail::initial_vector(m, cfg.initial_values);
+  std::vector<real> scratch(jacobi ? n : 0);
+  std::vector<action_index> actions(n, 0);
+
+  std::optional<absorption_analysis> absorption;
+  if (g == 1.0) {
+    absorption = analyse_absorption(m);
+    for (state_index s = 0; s < n; ++s)
+      if (absorption->absorbing.contains(s)) values[s] = 0.0;
+  }
+  const real c = g < 1.0 ? g / (1.0 - g) : std::numeric_limits<real>::infinity();
+
+  std::optional<solver_status> status;
+  real shift = 0.0;
+  while (!status) {
+    detail::sweep_stats st;
+    if (jacobi) {
+      st = detail::jacobi_sweep(op, values.data(), scratch.data(), actions.data(), n);
+      values.swap(scratch);
+    } else {
+      st = detail::gauss_seidel_sweep(op, values.data(), actions.data(), n);
+    }
+    ++out.iterations;
+    if (n == 0) st.d_min = st.d_max = 0.0;
+    if (!std::isfinite(st.d_min) || !std::isfinite(st.d_max)) {
+      status = solver_status::diverged;
+      out.residual = std::numeric_limits<real>::infinity();
+      break;
+    }
+    out.residual = std::max(std::abs(st.d_min), std::abs(st.d_max));
+    real half_width = std::numeric_limits<real>::infinity();
+    if (g < 1.0) {
+      const real lo = c * (jacobi ? st.d_min : std::min(st.d_min, 0.0));
+      const real hi = c * (jacobi ? st.d_max : std::max(st.d_max, 0.0));
+      half_width = 0.5 * (hi - lo);
+      shift = 0.5 * (hi + lo);
+      if (half_width <= cfg.epsilon) status = solver_status::converged;
+    } else if (absorption->all_policies_proper()) {
+      if (out.residual <= cfg.epsilon * 1e-3) status = solver_status::converged;  // certified below
+    } else if (out.residual == 0.0) {
+      status = solver_status::iteration_limit;  // an exact fixed point of L, but not provably V*
+    }
+    out.bound = half_width;
+    const double elapsed = clock.seconds();
+    if (!status) status = stop.reached(out.iterations, elapsed, g < 1.0 ? half_width : std::numeric_limits<real>::infinity());
+    if (cfg.progress) {
+      progress_report r{.stage = "value_iteration", .iteration = out.iterations, .elapsed_s = elapsed,
+                        .residual = out.residual};
+      if (g < 1.0 && !values.empty()) {
+        r.lower = start_value(m, std::span<const real>(values)) + shift - half_width;
+        r.upper = r.lower + 2.0 * half_width;
+      }
+      cfg.progress(r);
+    }
+  }
+
+  out.policy = deterministic_policy(std::move(actions));
+  if (g < 1.0 && *status != solver_status::diverged) {
+    for (real& v : values) v += shift;
+  } else if (g == 1.0 && *status == solver_status::converged) {
+    out.iterations += detail::certify_by_policy_iteration(m, op, out.policy, values, 10'000);
+    out.residual = bellman_residual(m, std::span<const real>(values), g);
+    out.bound = out.residual;
+  }
+  out.values = std::move(values);
+  out.status = *status;
+  out.time_s = clock.seconds();
+  return out;
+}
+
+}  // namespace dtplan
