@@ -20,6 +20,8 @@ struct progress_report {
   real lower = std::numeric_limits<real>::quiet_NaN();     ///< lower bound on the value
   real upper = std::numeric_limits<real>::quiet_NaN();     ///< upper bound on the value
   std::size_t size = 0;          ///< e.g. number of alpha vectors or of states generated
+  std::size_t backups = 0;       ///< a second unit of work: backups of a point-based POMDP solver
+  std::size_t points = 0;        ///< a second size: beliefs sampled, or upper-bound points
 };
 
 /// Called with each report; an empty function means no reporting.

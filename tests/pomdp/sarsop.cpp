@@ -1,0 +1,96 @@
+// The SARSOP-like solver against independent truth: exhaustive belief-space value
+// iteration (tiger, random POMDPs), the MDP value on a fully observable POMDP, and
+// SARSOP's own recorded bounds.
+#include "problems.hpp"
+
+#include <dtplan/solver/sarsop.hpp>
+
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+using namespace dtplan;
+
+namespace {
+std::vector<real> dense(const belief& b, std::size_t n) {
+  std::vector<real> d(n, 0.0);
+  for (auto [s, p] : b) d[s] = p;
+  return d;
+}
+}  // namespace
+
+TEST_CASE("SARSOP on tiger brackets the exact value from exhaustive belief-space VI") {
+  for (real g : {0.75, 0.95}) {
+    CAPTURE(g);
+    const auto m = test::tiger(g);
+    test::exhaustive_solver exact(m);
+    const int horizon = g < 0.9 ? 80 : 400;
+    const auto [lo, hi] = exact.bracket(dense(initial_belief(m), 2), horizon);
+    REQUIRE(hi - lo < 1e-4);
+    const auto r = solve(sarsop{.precision = 1e-3, .timeout_s = 20.0}, m);
+    CHECK(r.status == solver_status::gap_reached);
+    CHECK(r.upper - r.lower <= 1e-3);
+    CHECK(r.lower <= hi + 1e-9);
+    CHECK(r.upper >= lo - 1e-9);
+    // The policy's value at b0 is the lower bound.
+    CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+  }
+  // SARSOP's recorded bounds for tiger.95 (facts/sarsop.md): 19.3711 .. 19.3721.
+  const auto r = solve(sarsop{}, test::tiger(0.95));
+  CHECK(r.lower <= 19.3721 + 1e-6);
+  CHECK(r.upper >= 19.3711 - 1e-6);
+}
+
+TEST_CASE("SARSOP on random POMDPs brackets exhaustive finite-horizon VI") {
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    CAPTURE(seed);
+    const auto m = test::random_pomdp(3, 2, 2, 0.3, seed);
+    test::exhaustive_solver exact(m);
+    const auto [lo, hi] = exact.bracket(dense(initial_belief(m), 3), 9);
+    const auto r = solve(sarsop{.precision = 1e-5, .timeout_s = 20.0}, m);
+    CHECK(r.status == solver_status::gap_reached);
+    CHECK(r.lower <= hi + 1e-9);
+    CHECK(r.upper >= lo - 1e-9);
+    CHECK(r.upper - r.lower <= 1e-5);
+  }
+}
+
+TEST_CASE("a fully observable POMDP gives the MDP's value") {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    CAPTURE(seed);
+    const auto m = test::fully_observable(12, 3, 0.9, seed);
+    const auto v = test::mdp_values(m);
+    const auto r = solve(sarsop{.precision = 1e-4, .timeout_s = 20.0}, m);
+    CHECK(r.status == solver_status::gap_reached);
+    CHECK(r.lower <= v[0] + 1e-9);
+    CHECK(r.upper >= v[0] - 1e-9);
+    CHECK(r.lower == doctest::Approx(v[0]).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("SARSOP stops at its limits with sound bounds and reports progress") {
+  const auto m = test::tiger(0.95);
+  std::vector<progress_report> reports;
+  const auto r = solve(sarsop{.precision = 1e-12,
+                              .stop = iteration_limit{5},
+                              .progress_interval_s = 0.0,
+                              .progress = [&](const progress_report& p) { reports.push_back(p); }},
+                       m);
+  CHECK(r.status == solver_status::iteration_limit);
+  CHECK(r.iterations == 5);
+  CHECK(r.lower <= r.upper);
+  REQUIRE(reports.size() >= 2);
+  CHECK(reports.back().stage == "sarsop");
+  CHECK(reports.back().lower == doctest::Approx(r.lower));
+  CHECK(reports.back().size == r.policy.size());
+  CHECK(sarsop_progress_line(reports.back()).size() > 20);
+  // A longer run only tightens the bounds (both stay sound).
+  const auto r2 = solve(sarsop{.precision = 1e-12, .stop = iteration_limit{50}}, m);
+  CHECK(r2.lower >= r.lower - 1e-9);
+  CHECK(r2.upper <= r.upper + 1e-9);
+  CHECK(r2.lower <= r.upper + 1e-9);
+  const auto r3 = solve(sarsop{.timeout_s = 0.0}, m);
+  CHECK(r3.status == solver_status::time_limit);
+  CHECK_THROWS_AS((void)solve(sarsop{}, test::tiger(1.0)), error);
+}
