@@ -1,9 +1,13 @@
 #pragma once
 /// \file
 /// Module header: solvers. MDPs: value iteration (Jacobi, Gauss–Seidel), topological value
-/// iteration, policy iteration, finite-horizon backward induction.
+/// iteration, policy iteration (modified, exact), finite-horizon backward induction.
 #include <dtplan/solver/absorption.hpp>
 #include <dtplan/solver/bellman.hpp>
+#include <dtplan/solver/finite_horizon.hpp>
 #include <dtplan/solver/mdp_solution.hpp>
 #include <dtplan/solver/policy_evaluation.hpp>
+#include <dtplan/solver/policy_iteration.hpp>
+#include <dtplan/solver/successor_graph.hpp>
+#include <dtplan/solver/topological_value_iteration.hpp>
 #include <dtplan/solver/value_iteration.hpp>

@@ -24,7 +24,7 @@ struct mdp_solution {
   real residual = std::numeric_limits<real>::infinity();
   /// Guaranteed ‖values − V*‖∞ (infinity when the solver could not certify one).
   real bound = std::numeric_limits<real>::infinity();
-  std::size_t iterations = 0;  ///< Bellman sweeps over the model (full-sweep equivalents for policy iteration)
+  std::size_t iterations = 0;  ///< Bellman sweeps over the model (policy iteration: improvement steps)
   solver_status status = solver_status::iteration_limit;
   double time_s = 0.0;  ///< wall-clock time of the solve
 };
