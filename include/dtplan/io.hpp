@@ -1,0 +1,5 @@
+#pragma once
+/// \file
+/// Module header of io/: model and policy files.
+#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/read_model.hpp>
