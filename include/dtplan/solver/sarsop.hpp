@@ -118,7 +118,6 @@ class sarsop_engine {
       if (alphas_.size() >= prune_at_) prune_alphas();
       if (upper_.num_points() >= upper_prune_at_) {
         upper_.prune();
-        ++upper_version_;
         upper_prune_at_ = std::max<std::size_t>(256, 2 * upper_.num_points());
       }
     }
@@ -151,7 +150,8 @@ class sarsop_engine {
     std::uint64_t lower_epoch = ~std::uint64_t{0};
     std::size_t lower_checked = 0;  ///< alphas_[0 .. lower_checked) scanned in this epoch
     std::uint32_t best_alpha = 0;
-    std::uint64_t upper_version = ~std::uint64_t{0};
+    std::uint64_t upper_epoch = ~std::uint64_t{0};
+    std::size_t upper_checked = 0;  ///< sawtooth points [0 .. upper_checked) folded in this epoch
   };
 
   void report(double t, real l, real u) {
@@ -210,11 +210,17 @@ class sarsop_engine {
     return n.lower;
   }
 
+  // Points are only appended between epochs, so a cached U(b) folds in the new ones only.
   real upper(std::uint32_t id) {
     node& n = nodes_[id];
-    if (n.upper_version != upper_version_) {
-      n.upper = upper_.value(n.b);
-      n.upper_version = upper_version_;
+    if (n.upper_epoch != upper_.epoch()) {
+      n.upper = upper_.base_value(n.b);
+      n.upper_epoch = upper_.epoch();
+      n.upper_checked = 0;
+    }
+    if (n.upper_checked < upper_.num_points()) {
+      n.upper = std::min(n.upper, upper_.points_value(n.b, n.upper_checked));
+      n.upper_checked = upper_.num_points();
     }
     return n.upper;
   }
@@ -345,7 +351,7 @@ class sarsop_engine {
     real best = -std::numeric_limits<real>::infinity();
     for (std::size_t a = 0; a < na; ++a) best = std::max(best, q_upper(id, a));
     if (best < upper(id) - 1e-12 * (1.0 + std::abs(best)))
-      if (upper_.add(nodes_[id].b, best)) ++upper_version_;
+      (void)upper_.add(nodes_[id].b, best);
   }
 
   /// Keeps the vectors that are best at some expanded belief (and the root's).
@@ -373,7 +379,7 @@ class sarsop_engine {
   std::deque<node> nodes_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;
   std::uint32_t root_ = 0;
-  std::uint64_t epoch_ = 0, upper_version_ = 0;
+  std::uint64_t epoch_ = 0;
   std::size_t trials_ = 0, backups_ = 0, expanded_ = 0, prune_at_ = 0, upper_prune_at_ = 0;
   std::vector<std::uint32_t> path_;
   std::vector<belief_successor> successors_;

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -40,17 +41,38 @@ class sawtooth_bound {
   /// and b lacks. Uses a scratch vector: not thread-safe.
   [[nodiscard]] real value(const belief& b) const { return value_without(b, nullptr); }
 
+  /// min(v_c·b, max_a Q_a·b): U(b) before the points.
+  [[nodiscard]] real base_value(const belief& b) const {
+    real best = corner_value(b);
+    if (informed_) best = std::min(best, informed_->value(b));
+    return best;
+  }
+
+  /// The minimum over points first .. num_points()−1 of their sawtooth term at b (+∞ for none).
+  /// With `base_value`, this lets a caller that caches U(b) fold in only the points added since:
+  /// points are only ever appended until `epoch()` changes.
+  [[nodiscard]] real points_value(const belief& b, std::size_t first) const {
+    real best = std::numeric_limits<real>::infinity();
+    if (first >= points_.size()) return best;
+    const real base = corner_value(b);
+    for (auto [s, p] : b) dense_[s] = p;
+    for (std::size_t i = first; i < points_.size(); ++i) best = std::min(best, term(points_[i], base));
+    for (auto [s, p] : b) dense_[s] = 0.0;
+    return best;
+  }
+
+  /// Changes whenever points are removed or renumbered.
+  [[nodiscard]] std::uint64_t epoch() const noexcept { return epoch_; }
+
   /// Adds (b, v) when it lowers U(b) by more than `margin`; returns whether it did.
-  /// A point at a corner lowers that corner's value instead.
+  /// A point at a corner acts as a lowered corner value (its term is v_c·b + (v − v_c(s))·b(s)).
   bool add(belief b, real v, real margin = 1e-12) {
     if (!(v < value(b) - margin)) return false;
-    if (b.size() == 1) {
-      corner_[b.index(0)] = v;
-      for (auto& pt : points_) pt.excess = pt.value - corner_value(pt.b);
-      return true;
-    }
     const real excess = v - corner_value(b);
-    points_.push_back({std::move(b), v, excess});
+    std::vector<real> inverse;
+    inverse.reserve(b.size());
+    for (auto [s, p] : b) inverse.push_back(1.0 / p);
+    points_.push_back({std::move(b), std::move(inverse), v, excess});
     return true;
   }
 
@@ -68,6 +90,7 @@ class sawtooth_bound {
         if (out != i) points_[out] = std::move(points_[i]);
         ++out;
       }
+    if (out != points_.size()) ++epoch_;
     points_.resize(out);
   }
 
@@ -83,16 +106,7 @@ class sawtooth_bound {
     for (auto [s, p] : b) dense_[s] = p;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (removed && (*removed)[i]) continue;
-      const auto& pt = points_[i];
-      real ratio = std::numeric_limits<real>::infinity();
-      for (auto [s, p] : pt.b) {
-        const real r = dense_[s] / p;
-        if (r < ratio) {
-          ratio = r;
-          if (ratio == 0.0) break;
-        }
-      }
-      if (ratio > 0.0) best = std::min(best, base + pt.excess * ratio);
+      best = std::min(best, term(points_[i], base));
     }
     for (auto [s, p] : b) dense_[s] = 0.0;
     return best;
@@ -100,13 +114,28 @@ class sawtooth_bound {
 
   struct point {
     belief b;
+    std::vector<real> inverse;  ///< 1 / b_i(s) over the support: the ratio loop multiplies
     real value;
     real excess;  ///< v_i − v_c·b_i (≤ 0 for a useful point)
   };
+
+  /// v_c·b + excess_i · min_s b(s)/b_i(s), with b scattered in dense_; +∞ when the ratio is 0.
+  real term(const point& pt, real base) const {
+    real ratio = std::numeric_limits<real>::infinity();
+    const auto idx = pt.b.indices();
+    const real* inv = pt.inverse.data();
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const real x = dense_[idx[k]];
+      if (x == 0.0) return std::numeric_limits<real>::infinity();
+      ratio = std::min(ratio, x * inv[k]);
+    }
+    return base + pt.excess * ratio;
+  }
   std::vector<real> corner_;
   std::optional<q_bound> informed_;
   std::vector<point> points_;
   mutable std::vector<real> dense_;
+  std::uint64_t epoch_ = 0;
 };
 
 }  // namespace dtplan
