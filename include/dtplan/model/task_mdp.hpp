@@ -1,0 +1,429 @@
+#pragma once
+/// \file
+/// `mdp<Config>`: the catch task composed at compile time from components, as an implicit MDP.
+///
+/// A task config is a struct whose member types name the components:
+///
+/// ```cpp
+/// struct paper_task {
+///   using workspace  = uniform_grid<3>;        // robot hand cells
+///   using trajectory = line_trajectory;        // the object
+///   using noise      = gaussian_neighbours;    // (mu, sigma) over neighbouring samples
+///   using human      = forearm_cylinder;       // the human arm to keep clear of
+///   using controller = ideal_controller;       // how a move is executed
+///   using reward     = weighted_sum<distance_cost<l2>, unsafe_penalty, goal_bonus>;
+/// };
+/// mdp<paper_task> m{{.workspace = ws, .controller = ideal_controller(ws), .discount = 0.95}};
+/// struct my_task : paper_task { using noise = no_noise; };   // one slot changed
+/// ```
+///
+/// `TaskConfig<C>` checks every slot where the user writes `mdp<C>`. The values sit in
+/// `mdp<C>::parameters`, an aggregate for designated initialisers; components are held by value.
+///
+/// States: (hand cell c, grasp g, object sample k). With `grasp_states::all`,
+/// s = c + |cells|·(g + 2k) and |S| = |cells|·2·K; with `grasp_states::graspable` the
+/// grasp-off states come first (s = c + |cells|·k) and a grasp-on state exists only for the
+/// (c, k) pairs where the hand can grasp the object. Actions: a = m + |moves|·b, move m of the
+/// hand in grid steps and grasp bit b (the paper's 8 moves of ±1 step per axis × grasp = 16).
+///
+/// Dynamics of a step from a non-terminal state (c, g, k) under (m, b):
+/// - inelastic contact: if g = 0, the hand can grasp the object (c, k) and b = 1, the object
+///   stays in the hand and the step ends in the catch (c, 1, k);
+/// - otherwise the controller moves the hand to c′ (its distribution), the object advances to
+///   k′ = k + 1 + o with o drawn from the noise offsets, offsets leaving the trajectory dropped
+///   and the rest renormalised (a trajectory of one sample is a static object: k′ = k), and the
+///   grasp flag becomes b (in `graspable` mode: b where (c′, k′) can grasp, else 0).
+/// Terminal states are absorbing with reward 0: the catch (g = 1 and graspable, and not unsafe:
+/// a grasp through the human's arm is no catch), unsafe termination (the human arm within its
+/// radius of the robot), and the end of the trajectory
+/// (the last sample of a moving object). The reward of a step is the reward component
+/// r(s, a, s′) taken in expectation: R(s, a) = Σ T(s′|s, a) r(s, a, s′).
+///
+/// Complexity: construction O(|cells|·K) (per cell–sample flags and distances are computed
+/// once); `transition` and `reward` O(outcomes · noise offsets) without allocation.
+#include <dtplan/concepts/controller.hpp>
+#include <dtplan/concepts/discretiser.hpp>
+#include <dtplan/concepts/reward.hpp>
+#include <dtplan/concepts/trajectory.hpp>
+#include <dtplan/core/error.hpp>
+#include <dtplan/core/sparse_distribution.hpp>
+#include <dtplan/model/human_model.hpp>
+#include <dtplan/model/small_distribution.hpp>
+#include <dtplan/model/task_state.hpp>
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dtplan {
+
+/// The paper's eight hand moves: ±1 grid step on every axis.
+[[nodiscard]] inline std::vector<std::array<int, 3>> diagonal_moves() {
+  std::vector<std::array<int, 3>> out;
+  for (int z : {-1, 1})
+    for (int y : {-1, 1})
+      for (int x : {-1, 1}) out.push_back({x, y, z});
+  return out;
+}
+
+/// A task config: named component slots, each modelling its concept.
+template <class C>
+concept TaskConfig =
+    requires {
+      typename C::workspace;
+      typename C::trajectory;
+      typename C::noise;
+      typename C::human;
+      typename C::controller;
+      typename C::reward;
+    } &&
+    Discretiser<typename C::workspace> && std::same_as<typename C::workspace::point_type, point<3>> &&
+    Trajectory<typename C::trajectory> && std::convertible_to<typename C::trajectory::point_type, point<3>> &&
+    Noise<typename C::noise> && HumanModel<typename C::human> && Controller<typename C::controller> &&
+    std::same_as<typename C::controller::action_type, std::array<int, 3>> &&
+    std::convertible_to<std::size_t, typename C::controller::state_type> &&
+    Reward<typename C::reward, task_state, task_action>;
+
+namespace detail {
+template <class Ctrl>
+concept deterministic_grid_controller = requires(const Ctrl& c, std::size_t s, const std::array<int, 3>& m) {
+  { c.next(s, m) } -> std::convertible_to<std::size_t>;
+};
+template <class X>
+concept self_validating = requires(const X& x) { x.validate(); };
+}  // namespace detail
+
+template <TaskConfig C>
+class mdp {
+ public:
+  using config_type = C;
+  using workspace_type = typename C::workspace;
+  using trajectory_type = typename C::trajectory;
+  using noise_type = typename C::noise;
+  using human_type = typename C::human;
+  using controller_type = typename C::controller;
+  using reward_type = typename C::reward;
+  using distribution_type = small_distribution<64>;
+
+  /// The values of the components and of the task, for designated initialisers.
+  struct parameters {
+    workspace_type workspace{};
+    trajectory_type trajectory{};
+    noise_type noise{};
+    human_type human{};
+    controller_type controller{};
+    reward_type reward{};
+    catch_rule catching{};
+    std::vector<std::array<int, 3>> moves = diagonal_moves();
+    grasp_states grasp = grasp_states::all;
+    point<3> start_hand{0.0, 0.60, 0.35};  ///< the hand starts in the cell holding this point
+    real discount = 0.95;
+  };
+
+  /// A state's parts.
+  struct parts {
+    std::size_t cell;
+    bool grasp;
+    std::size_t sample;
+  };
+
+  /// Throws `error` for an inconsistent composition (empty workspace or moves, a discount outside
+  /// (0, 1], a controller over another workspace, a start outside the workspace, too many states).
+  explicit mdp(parameters p) : p_(std::move(p)) {
+    validate();
+    precompute();
+  }
+
+  [[nodiscard]] std::size_t num_states() const noexcept { return num_states_; }
+  [[nodiscard]] std::size_t num_actions() const noexcept { return 2 * p_.moves.size(); }
+  [[nodiscard]] real discount() const noexcept { return p_.discount; }
+  [[nodiscard]] std::size_t num_cells() const noexcept { return cells_; }
+  [[nodiscard]] std::size_t num_samples() const noexcept { return samples_; }
+  [[nodiscard]] const parameters& params() const noexcept { return p_; }
+
+  [[nodiscard]] state_index initial_state() const noexcept { return initial_; }
+  [[nodiscard]] sparse_distribution initial_distribution() const { return sparse_distribution::point(initial_); }
+
+  /// The state's (cell, grasp, sample). Precondition: s < num_states().
+  [[nodiscard]] parts decode(state_index s) const noexcept {
+    if (p_.grasp == grasp_states::all) {
+      const std::size_t rest = s / cells_;
+      return {s % cells_, (rest & 1u) != 0, rest / 2};
+    }
+    if (s < cells_ * samples_) return {s % cells_, false, s / cells_};
+    const std::size_t pair = grasp_on_pair_[s - cells_ * samples_];
+    return {pair % cells_, true, pair / cells_};
+  }
+
+  /// The index of (cell, grasp, sample), or nothing when that grasp-on state does not exist.
+  [[nodiscard]] std::optional<state_index> index_of(std::size_t cell, bool grasp, std::size_t sample) const {
+    if (cell >= cells_ || sample >= samples_) return std::nullopt;
+    if (p_.grasp == grasp_states::all) return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * sample));
+    if (!grasp) return static_cast<state_index>(cell + cells_ * sample);
+    const state_index s = grasp_on_index_[cell + cells_ * sample];
+    if (s == no_state) return std::nullopt;
+    return s;
+  }
+
+  /// The action's move and grasp bit. Precondition: a < num_actions().
+  [[nodiscard]] task_action action(action_index a) const {
+    return {p_.moves[a % p_.moves.size()], a >= p_.moves.size()};
+  }
+
+  /// The state spelled out (positions, distances, flags).
+  [[nodiscard]] task_state state(state_index s) const {
+    const parts q = decode(s);
+    const std::size_t pair = q.cell + cells_ * q.sample;
+    task_state t;
+    t.hand = hand_[q.cell];
+    t.grasp = q.grasp;
+    t.sample = q.sample;
+    t.ball = ball_[q.sample];
+    t.target = target_[q.sample];
+    t.human_distance = human_distance_.empty() ? std::numeric_limits<real>::infinity() : human_distance_[pair];
+    t.catchable = (flags_[pair] & catchable_bit) != 0;
+    t.unsafe = (flags_[pair] & unsafe_bit) != 0;
+    t.goal = t.catchable && q.grasp && !t.unsafe;
+    t.end = is_last_sample(q.sample);
+    t.terminal = t.goal || t.unsafe || t.end;
+    return t;
+  }
+
+  [[nodiscard]] bool is_goal(state_index s) const noexcept {
+    const parts q = decode(s);
+    return q.grasp && (flags_[q.cell + cells_ * q.sample] & (catchable_bit | unsafe_bit)) == catchable_bit;
+  }
+  [[nodiscard]] bool is_unsafe(state_index s) const noexcept {
+    const parts q = decode(s);
+    return (flags_[q.cell + cells_ * q.sample] & unsafe_bit) != 0;
+  }
+  [[nodiscard]] bool is_end(state_index s) const noexcept { return is_last_sample(decode(s).sample); }
+  [[nodiscard]] bool is_terminal(state_index s) const noexcept { return terminal(decode(s)); }
+
+  /// T(· | s, a), sorted by state index.
+  [[nodiscard]] distribution_type transition(state_index s, action_index a) const {
+    const parts q = decode(s);
+    if (terminal(q)) return distribution_type::point(s);
+    const auto& move = p_.moves[a % p_.moves.size()];
+    const bool grasp = a >= p_.moves.size();
+    if (grasp && !q.grasp && catchable(q.cell, q.sample))  // inelastic contact: grasp at this step
+      return distribution_type::point(*index_of(q.cell, true, q.sample));
+    distribution_type d;
+    const auto add_cell = [&](std::size_t cell, real pc) {
+      for (const auto& [k, pk] : next_samples_[q.sample]) d.add(successor(cell, grasp, k), pc * pk);
+    };
+    if constexpr (detail::deterministic_grid_controller<controller_type>) {
+      add_cell(static_cast<std::size_t>(p_.controller.next(q.cell, move)), 1.0);
+    } else {
+      for (auto [cell, pc] : p_.controller.apply(q.cell, move)) add_cell(cell, pc);
+    }
+    return d;
+  }
+
+  /// r(s, a, s′): the reward component on one transition (0 from a terminal state).
+  [[nodiscard]] real transition_reward(state_index s, action_index a, state_index next) const {
+    if (is_terminal(s)) return 0.0;
+    return static_cast<real>(p_.reward(state(s), action(a), state(next)));
+  }
+
+  /// R(s, a) = Σ T(s′ | s, a) r(s, a, s′).
+  [[nodiscard]] real reward(state_index s, action_index a) const {
+    if (is_terminal(s)) return 0.0;
+    const task_state from = state(s);
+    const task_action act = action(a);
+    real r = 0.0;
+    for (auto [next, p] : transition(s, a)) r += p * static_cast<real>(p_.reward(from, act, state(next)));
+    return r;
+  }
+
+  /// One successor drawn by simulation, the paper's Algorithm 1: the robot by its controller,
+  /// the object by its trajectory and noise. Its distribution is `transition(s, a)`.
+  template <class Rng>
+  [[nodiscard]] state_index sample_transition(state_index s, action_index a, Rng& rng) const {
+    const parts q = decode(s);
+    if (terminal(q)) return s;
+    const auto& move = p_.moves[a % p_.moves.size()];
+    const bool grasp = a >= p_.moves.size();
+    if (grasp && !q.grasp && catchable(q.cell, q.sample)) return *index_of(q.cell, true, q.sample);
+    std::uniform_real_distribution<real> u(0.0, 1.0);
+    std::size_t cell = 0;
+    if constexpr (detail::deterministic_grid_controller<controller_type>) {
+      cell = static_cast<std::size_t>(p_.controller.next(q.cell, move));
+    } else {
+      const auto outcomes = p_.controller.apply(q.cell, move);
+      real x = u(rng), acc = 0.0;
+      bool chosen = false;
+      for (auto [c, pc] : outcomes) {
+        cell = c;
+        acc += pc;
+        if (x < acc) {
+          chosen = true;
+          break;
+        }
+      }
+      (void)chosen;  // rounding: the last outcome takes the remainder
+    }
+    const auto& ks = next_samples_[q.sample];
+    real x = u(rng), acc = 0.0;
+    std::size_t k = ks.back().first;
+    for (const auto& [kk, pk] : ks) {
+      acc += pk;
+      if (x < acc) {
+        k = kk;
+        break;
+      }
+    }
+    return successor(cell, grasp, k);
+  }
+
+  /// "c<cell>_g<grasp>_k<sample>", a name for model files.
+  [[nodiscard]] std::string state_name(state_index s) const {
+    const parts q = decode(s);
+    return "c" + std::to_string(q.cell) + "_g" + std::to_string(q.grasp ? 1 : 0) + "_k" + std::to_string(q.sample);
+  }
+  /// "mv_<dx>_<dy>_<dz>_g<b>" with p/m for the signs, e.g. "mv_p1_m1_p1_g1".
+  [[nodiscard]] std::string action_name(action_index a) const {
+    const task_action t = action(a);
+    std::string out = "mv";
+    for (int d : t.move) out += std::string("_") + (d > 0 ? "p" : d < 0 ? "m" : "z") + std::to_string(d < 0 ? -d : d);
+    return out + (t.grasp ? "_g1" : "_g0");
+  }
+
+ private:
+  static constexpr std::uint8_t catchable_bit = 1, unsafe_bit = 2;
+  static constexpr state_index no_state = std::numeric_limits<state_index>::max();
+
+  [[nodiscard]] bool catchable(std::size_t cell, std::size_t k) const noexcept {
+    return (flags_[cell + cells_ * k] & catchable_bit) != 0;
+  }
+  [[nodiscard]] bool is_last_sample(std::size_t k) const noexcept { return samples_ > 1 && k + 1 == samples_; }
+  [[nodiscard]] bool terminal(const parts& q) const noexcept {
+    const std::uint8_t f = flags_[q.cell + cells_ * q.sample];
+    return (q.grasp && (f & catchable_bit)) || (f & unsafe_bit) || is_last_sample(q.sample);
+  }
+  [[nodiscard]] state_index successor(std::size_t cell, bool grasp, std::size_t k) const noexcept {
+    if (p_.grasp == grasp_states::all) return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * k));
+    if (grasp && catchable(cell, k)) return grasp_on_index_[cell + cells_ * k];
+    return static_cast<state_index>(cell + cells_ * k);
+  }
+
+  void validate() const {
+    if constexpr (detail::self_validating<trajectory_type>) p_.trajectory.validate();
+    if constexpr (detail::self_validating<noise_type>) p_.noise.validate();
+    if constexpr (detail::self_validating<human_type>) p_.human.validate();
+    if (p_.workspace.size() == 0)
+      throw error({.message = "the task's workspace has no cells", .expected = "a non-empty workspace grid"});
+    if (p_.trajectory.num_samples() == 0)
+      throw error({.message = "the task's trajectory has no samples", .expected = "at least one sample"});
+    if (p_.moves.empty()) throw error({.message = "the task has no moves", .expected = "at least one hand move"});
+    if (!(p_.discount > 0.0 && p_.discount <= 1.0))
+      throw error({.message = "invalid discount", .expected = "a discount in (0, 1]",
+                   .found = std::to_string(p_.discount)});
+    if (!(p_.catching.distance >= 0.0) || !(p_.catching.ball_radius >= 0.0))
+      throw error({.message = "invalid catch rule", .expected = "a catch distance and ball radius >= 0",
+                   .found = std::to_string(p_.catching.distance) + ", " + std::to_string(p_.catching.ball_radius)});
+    if constexpr (requires { p_.controller.workspace().size(); })
+      if (p_.controller.workspace().size() != p_.workspace.size())
+        throw error({.message = "the controller works on another workspace",
+                     .expected = std::to_string(p_.workspace.size()) + " cells",
+                     .found = std::to_string(p_.controller.workspace().size()) + " cells",
+                     .hint = "construct the controller with the task's workspace grid"});
+    if (!p_.workspace.contains(p_.start_hand))
+      throw error({.message = "the hand's start lies outside the workspace",
+                   .expected = "a point inside the workspace box",
+                   .found = "(" + std::to_string(p_.start_hand[0]) + ", " + std::to_string(p_.start_hand[1]) + ", " +
+                            std::to_string(p_.start_hand[2]) + ")"});
+  }
+
+  void precompute() {
+    cells_ = p_.workspace.size();
+    samples_ = p_.trajectory.num_samples();
+    const std::size_t pairs = cells_ * samples_;
+    if (pairs / samples_ != cells_ || pairs > std::numeric_limits<state_index>::max() / 2)
+      throw error({.message = "too many task states for 32-bit state indices",
+                   .found = std::to_string(cells_) + " cells x " + std::to_string(samples_) + " samples",
+                   .hint = "use a coarser workspace grid or fewer trajectory samples"});
+    hand_.resize(cells_);
+    for (std::size_t c = 0; c < cells_; ++c) hand_[c] = p_.workspace.representative(c);
+    ball_.resize(samples_);
+    target_.resize(samples_);
+    for (std::size_t k = 0; k < samples_; ++k) {
+      ball_[k] = p_.trajectory.position(k);
+      for (std::size_t i = 0; i < 3; ++i) target_[k][i] = ball_[k][i] + p_.catching.ball_radius * p_.catching.up[i];
+    }
+    flags_.assign(pairs, 0);
+    const bool human = p_.human.enabled();
+    if (human) human_distance_.assign(pairs, 0.0f);
+    const real catch2 = p_.catching.distance * p_.catching.distance;
+    for (std::size_t k = 0; k < samples_; ++k) {
+      const real progress = samples_ > 1 ? static_cast<real>(k) / static_cast<real>(samples_ - 1) : 0.0;
+      for (std::size_t c = 0; c < cells_; ++c) {
+        const std::size_t pair = c + cells_ * k;
+        real d2 = 0.0;
+        for (std::size_t i = 0; i < 3; ++i) d2 += (hand_[c][i] - target_[k][i]) * (hand_[c][i] - target_[k][i]);
+        if (d2 <= catch2 * (1.0 + 1e-12)) flags_[pair] |= catchable_bit;
+        if (human) {
+          const real d = static_cast<real>(p_.human.distance(hand_[c], ball_[k], progress));
+          human_distance_[pair] = static_cast<float>(d);
+          if (d <= static_cast<real>(p_.human.radius())) flags_[pair] |= unsafe_bit;
+        }
+      }
+    }
+    if (p_.grasp == grasp_states::all) {
+      num_states_ = 2 * pairs;
+    } else {
+      grasp_on_index_.assign(pairs, no_state);
+      grasp_on_pair_.clear();
+      for (std::size_t pair = 0; pair < pairs; ++pair)
+        if (flags_[pair] & catchable_bit) {
+          grasp_on_index_[pair] = static_cast<state_index>(pairs + grasp_on_pair_.size());
+          grasp_on_pair_.push_back(static_cast<std::uint32_t>(pair));
+        }
+      num_states_ = pairs + grasp_on_pair_.size();
+    }
+    // Object successors per sample: k + 1 + offset, offsets leaving the trajectory dropped, renormalised.
+    next_samples_.assign(samples_, {});
+    for (std::size_t k = 0; k < samples_; ++k) {
+      auto& out = next_samples_[k];
+      if (samples_ == 1) {
+        out.push_back({0, 1.0});
+        continue;
+      }
+      real total = 0.0;
+      for (auto w : p_.noise.offsets()) {
+        const offset_weight ow = w;
+        const long long next = static_cast<long long>(k) + 1 + ow.offset;
+        if (next < 0 || next >= static_cast<long long>(samples_) || !(ow.probability > 0.0)) continue;
+        out.push_back({static_cast<std::size_t>(next), ow.probability});
+        total += ow.probability;
+      }
+      if (out.empty()) {  // every offset leaves the trajectory: the object stops at the nearest end
+        const long long nominal = static_cast<long long>(k) + 1;
+        out.push_back({static_cast<std::size_t>(std::min<long long>(nominal, static_cast<long long>(samples_) - 1)), 1.0});
+        total = 1.0;
+      }
+      for (auto& e : out) e.second /= total;
+    }
+    initial_ = *index_of(p_.workspace.index(p_.start_hand), false, 0);
+  }
+
+  parameters p_;
+  std::size_t cells_ = 0, samples_ = 0, num_states_ = 0;
+  state_index initial_ = 0;
+  std::vector<point<3>> hand_, ball_, target_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<float> human_distance_;
+  std::vector<state_index> grasp_on_index_;
+  std::vector<std::uint32_t> grasp_on_pair_;
+  std::vector<std::vector<std::pair<std::size_t, real>>> next_samples_;
+};
+
+}  // namespace dtplan
