@@ -1,0 +1,49 @@
+// Policy evaluation: Monte-Carlo simulation and exact evaluation agree with each other and
+// with the solver's bounds (policy value ≤ V* ≤ U; the greedy policy of Γ is worth about L).
+#include "problems.hpp"
+
+#include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/pomdp_evaluation.hpp>
+#include <dtplan/solver/sarsop.hpp>
+
+#include <doctest/doctest.h>
+
+using namespace dtplan;
+
+TEST_CASE("exact evaluation of fixed policies on tiger has the closed forms") {
+  const real g = 0.95;
+  const auto m = test::tiger(g);
+  // Always listen: −1/(1−γ).
+  const alpha_vector_policy listen({alpha_vector{.action = 0, .values = {0.0, 0.0}}});
+  const auto e = evaluate_policy_exact(m, listen, {.tolerance = 1e-6});
+  CHECK(e.lower <= -1.0 / (1.0 - g) + 1e-9);
+  CHECK(e.upper >= -1.0 / (1.0 - g) - 1e-9);
+  CHECK(e.upper - e.lower <= 1e-6 + 1e-12);
+  // Always open the left door: −45/(1−γ) from the uniform belief.
+  const alpha_vector_policy open({alpha_vector{.action = 1, .values = {0.0, 0.0}}});
+  const auto e2 = evaluate_policy_exact(m, open);
+  CHECK((e2.lower + e2.upper) / 2 == doctest::Approx(-45.0 / (1.0 - g)).epsilon(1e-6));
+}
+
+TEST_CASE("the SARSOP policy: exact value, simulation and bounds agree") {
+  const auto m = test::tiger(0.95);
+  const auto r = solve(sarsop{.precision = 1e-3}, m);
+  const auto e = evaluate_policy_exact(m, r.policy, {.tolerance = 1e-6});
+  CHECK(e.upper <= r.upper + 1e-6);        // no policy beats V* ≤ U
+  CHECK(e.lower >= r.lower - 1e-3);        // the greedy policy is worth its lower bound (within the gap)
+  const auto sim = simulate_policy(m, r.policy, {.episodes = 4000, .horizon = 200, .seed = 7});
+  CHECK(sim.episodes == 4000);
+  CHECK(sim.half_width > 0.0);
+  // The 95% interval covers the exact value (a fixed seed makes this deterministic).
+  CHECK(sim.low() <= e.upper);
+  CHECK(sim.high() >= e.lower - 0.95 * 0.95);  // horizon 200: tail γ^200·110/(1−γ) < 0.08
+  // Same seed, same answer.
+  const auto sim2 = simulate_policy(m, r.policy, {.episodes = 4000, .horizon = 200, .seed = 7});
+  CHECK(sim2.mean == sim.mean);
+  // The QMDP policy is worth no more than V* ≤ U either (on tiger it is close to optimal).
+  const auto q = qmdp_upper_bound(m).as_policy();
+  const auto eq = evaluate_policy_exact(m, q, {.tolerance = 1e-4});
+  CHECK(eq.upper <= r.upper + 1e-4);
+  MESSAGE("tiger.95: SARSOP policy " << e.lower << " .. " << e.upper << ", simulated " << sim.mean << " +- "
+                                     << sim.half_width << ", QMDP policy " << eq.lower);
+}
