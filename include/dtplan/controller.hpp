@@ -1,4 +1,5 @@
 #pragma once
 /// \file
 /// Module header: how the agent executes an action (ideal grid moves, Cartesian control of a chain).
+#include <dtplan/controller/cartesian_controller.hpp>
 #include <dtplan/controller/ideal_controller.hpp>

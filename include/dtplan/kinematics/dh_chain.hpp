@@ -19,9 +19,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <numbers>
 #include <string>
+#include <type_traits>
 
 namespace dtplan {
 
@@ -166,5 +168,9 @@ class dh_chain {
   std::array<bool, N> blocked_{};
   std::array<real, N> blocked_value_{};
 };
+
+/// A `dh_chain<N>` for some N: what `cartesian_controller` and the arm shapes accept.
+template <class C>
+concept SerialChain = requires { C::num_links; } && std::same_as<std::remove_cv_t<C>, dh_chain<C::num_links>>;
 
 }  // namespace dtplan
