@@ -1,0 +1,229 @@
+#pragma once
+/// \file
+/// The catch task built from a JSON configuration (`task_config`): the run-time face of the
+/// compile-time composition.
+///
+/// A configuration chooses at run time what a `paper_task` fixes at compile time: the
+/// trajectory type (`configured_trajectory`, a variant of the three), the norm of the
+/// distance cost and MDP or POMDP. `with_task(config, f)` builds the matching
+/// `mdp<configured_task<Norm, Controller>>` (or `pomdp<...>`) and calls f with it, so one
+/// generic lambda serves every configuration.
+#include <dtplan/controller/ideal_controller.hpp>
+#include <dtplan/core/error.hpp>
+#include <dtplan/io/task_config.hpp>
+#include <dtplan/model/task_mdp.hpp>
+#include <dtplan/model/task_pomdp.hpp>
+#include <dtplan/problems/forearm_cylinder.hpp>
+#include <dtplan/problems/paper_task.hpp>
+#include <dtplan/reward.hpp>
+#include <dtplan/trajectory.hpp>
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace dtplan {
+
+/// One of the trajectory types, chosen at run time. Models `Trajectory`.
+class configured_trajectory {
+ public:
+  using point_type = point<3>;
+  using variant_type = std::variant<line_trajectory, ellipse_trajectory, polyline_trajectory>;
+
+  configured_trajectory() = default;
+  configured_trajectory(variant_type t) : t_(std::move(t)) {}  // NOLINT: implicit on purpose
+
+  [[nodiscard]] std::size_t num_samples() const {
+    return std::visit([](const auto& t) { return t.num_samples(); }, t_);
+  }
+  [[nodiscard]] point<3> position(std::size_t k) const {
+    return std::visit([k](const auto& t) { return t.position(k); }, t_);
+  }
+  [[nodiscard]] const variant_type& get() const noexcept { return t_; }
+  /// Validates the held trajectory where its type can.
+  void validate() const {
+    std::visit([](const auto& t) {
+      if constexpr (requires { t.validate(); }) t.validate();
+    }, t_);
+  }
+
+ private:
+  variant_type t_{line_trajectory{}};
+};
+
+/// The composition a configuration file describes, for a norm and a controller.
+template <class Norm, class Controller>
+struct configured_task {
+  using workspace = uniform_grid<3>;
+  using trajectory = configured_trajectory;
+  using noise = gaussian_neighbours;
+  using human = forearm_cylinder;
+  using controller = Controller;
+  using reward = weighted_sum<distance_cost<Norm>, unsafe_penalty, goal_bonus>;
+};
+
+namespace detail {
+
+[[noreturn]] inline void config_error(const task_config& c, const std::string& pointer, const std::string& what,
+                                      const std::string& expected, const std::string& found,
+                                      const std::string& hint = {}) {
+  throw error({.message = "invalid configuration value at " + pointer + ": " + what,
+               .where = {.file = c.source}, .expected = expected, .found = found, .hint = hint});
+}
+
+inline std::string text_of(const point<3>& p) {
+  return "[" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + "]";
+}
+
+}  // namespace detail
+
+/// The workspace grid of a configuration; throws `error` naming /workspace when the box is not
+/// a whole number of steps.
+[[nodiscard]] inline uniform_grid<3> configured_workspace(const task_config& c) {
+  try {
+    return uniform_grid<3>(box<3>{c.workspace.min, c.workspace.max}, c.workspace.step);
+  } catch (const error& e) {
+    detail::config_error(c, "/workspace", e.message(), e.expected(), e.found(), e.hint());
+  }
+}
+
+/// The hand moves of a configuration in grid steps: per axis the values min, min + step, ...,
+/// max of /action, each a whole number of workspace steps; all combinations, x fastest.
+[[nodiscard]] inline std::vector<std::array<int, 3>> configured_moves(const task_config& c) {
+  std::array<std::vector<int>, 3> axis;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const real span = (c.action.max[i] - c.action.min[i]) / c.action.step[i];
+    const real n = std::round(span);
+    if (std::abs(span - n) > 1e-9 * std::max<real>(1.0, n))
+      detail::config_error(c, "/action/step/" + std::to_string(i), "the action range is not a whole number of steps",
+                           "(max - min) / step an integer", std::to_string(span));
+    for (long long j = 0; j <= static_cast<long long>(n); ++j) {
+      const real value = c.action.min[i] + static_cast<real>(j) * c.action.step[i];
+      const real grid = value / c.workspace.step[i];
+      const real g = std::round(grid);
+      if (std::abs(grid - g) > 1e-6)
+        detail::config_error(c, "/action", "action value " + std::to_string(value) + " on axis " + std::to_string(i) +
+                                               " is not a whole number of workspace steps",
+                             "multiples of /workspace/step/" + std::to_string(i) + " (" +
+                                 std::to_string(c.workspace.step[i]) + ")",
+                             std::to_string(grid) + " steps");
+      axis[i].push_back(static_cast<int>(g));
+    }
+  }
+  std::vector<std::array<int, 3>> moves;
+  for (int z : axis[2])
+    for (int y : axis[1])
+      for (int x : axis[0]) moves.push_back({x, y, z});
+  return moves;
+}
+
+/// The trajectory of a configuration.
+[[nodiscard]] inline configured_trajectory configured_trajectory_of(const task_config& c) {
+  const auto& t = c.trajectory;
+  if (t.type == "line")
+    return configured_trajectory::variant_type(
+        line_trajectory{.start = t.start, .direction = t.direction, .velocity = t.velocity, .samples = t.samples});
+  if (t.type == "ellipse")
+    return configured_trajectory::variant_type(ellipse_trajectory{.centre = t.centre, .semi_axis_u = t.semi_axes[0], .semi_axis_v = t.semi_axes[1],
+                              .u = t.u, .v = t.v, .start_angle = t.start_angle, .angle_step = t.angle_step,
+                              .samples = t.samples});
+  try {
+    return configured_trajectory::variant_type(polyline_trajectory(t.points, t.samples));
+  } catch (const error& e) {
+    detail::config_error(c, "/trajectory/points", e.message(), e.expected(), e.found(), e.hint());
+  }
+}
+
+/// The parameters of `mdp<configured_task<Norm, Controller>>` for a configuration and controller.
+template <class Norm, class Controller>
+[[nodiscard]] typename mdp<configured_task<Norm, Controller>>::parameters configured_parameters(
+    const task_config& c, const uniform_grid<3>& ws, Controller controller) {
+  typename mdp<configured_task<Norm, Controller>>::parameters p{
+      .workspace = ws,
+      .trajectory = configured_trajectory_of(c),
+      .noise = gaussian_neighbours{.mu = c.noise.mu, .sigma = c.noise.sigma, .neighbours = c.noise.neighbours,
+                                   .metres_per_step = c.trajectory.type == "line" ? std::abs(c.trajectory.velocity) : 0.02},
+      .human = forearm_cylinder{.considered = c.human.enabled, .length = c.human.length, .arm_radius = c.human.radius,
+                                .phi_start = c.human.phi[0], .phi_end = c.human.phi[1]},
+      .controller = std::move(controller),
+      .reward = {},
+      .catching = catch_rule{.distance = c.catch_distance, .ball_radius = c.ball_radius, .up = {0.0, 1.0, 0.0}},
+      .moves = configured_moves(c),
+      .grasp = c.workspace.grasp_states == "graspable" ? grasp_states::graspable : grasp_states::all,
+      .start_hand = c.start_hand,
+      .discount = c.discount,
+  };
+  if (c.trajectory.type == "line") {
+    const auto& d = c.trajectory.direction;
+    p.human.along = d;  // the forearm's plane contains the line of motion
+    if (std::abs(d[1]) > 1e-9)
+      detail::config_error(c, "/trajectory/direction", "the human arm's plane needs a horizontal line of motion",
+                           "a direction with y = 0", detail::text_of(d));
+  }
+  p.reward.weights = c.reward.weights;
+  p.reward.template term<0>().scale = c.reward.distance_scale > 0.0 ? c.reward.distance_scale : diagonal<Norm>(ws.region());
+  p.reward.template term<1>().cost = c.reward.unsafe;
+  p.reward.template term<2>().bonus = c.reward.goal;
+  if (!ws.contains(c.start_hand))
+    detail::config_error(c, "/start/hand", "the hand's start lies outside the workspace", "a point inside /workspace",
+                         detail::text_of(c.start_hand));
+  return p;
+}
+
+namespace detail {
+
+template <bool MdpOnly, class Norm, class Controller, class F>
+decltype(auto) with_composed_task(const task_config& c, const uniform_grid<3>& ws, Controller controller, F&& f) {
+  using task = configured_task<Norm, Controller>;
+  auto p = configured_parameters<Norm>(c, ws, std::move(controller));
+  try {
+    if constexpr (!MdpOnly) {
+      if (c.model == "pomdp")
+        return std::forward<F>(f)(pomdp<task>(std::move(p), observation_noise{.mu = c.observation.mu,
+                                                                              .sigma = c.observation.sigma,
+                                                                              .neighbours = c.observation.neighbours}));
+    }
+    return std::forward<F>(f)(mdp<task>(std::move(p)));
+  } catch (const error& e) {
+    if (!e.where().file.empty() || c.source.empty()) throw;
+    throw error({.message = e.message(), .where = {.file = c.source}, .expected = e.expected(), .found = e.found(),
+                 .hint = e.hint()});
+  }
+}
+
+template <bool MdpOnly, class Controller, class F>
+decltype(auto) with_norm(const task_config& c, const uniform_grid<3>& ws, Controller controller, F&& f) {
+  if (c.reward.norm == "l1") return with_composed_task<MdpOnly, l1>(c, ws, std::move(controller), std::forward<F>(f));
+  return with_composed_task<MdpOnly, l2>(c, ws, std::move(controller), std::forward<F>(f));
+}
+
+template <bool MdpOnly, class F>
+decltype(auto) with_configured(const task_config& c, F&& f) {
+  const uniform_grid<3> ws = configured_workspace(c);
+  if (c.controller.type == "cartesian")
+    config_error(c, "/controller/type", "the Cartesian iCub controller is not available in this build", "\"ideal\"",
+                 "\"cartesian\"");
+  const edge_rule edge = c.controller.edge == "clamp" ? edge_rule::clamp : edge_rule::stay;
+  return with_norm<MdpOnly>(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
+}
+
+}  // namespace detail
+
+/// Builds the task a configuration describes and returns f(task), with task an
+/// `mdp<configured_task<Norm, Controller>>` or a `pomdp<...>`; f must return the same type for
+/// all of them. Throws `error` (naming the configuration file and, where it can, the JSON
+/// pointer) when the configuration does not make a task.
+template <class F>
+decltype(auto) with_task(const task_config& c, F&& f) {
+  return detail::with_configured<false>(c, std::forward<F>(f));
+}
+
+/// As `with_task`, but always with the `mdp<...>` (for a POMDP configuration: its underlying MDP).
+template <class F>
+decltype(auto) with_task_mdp(const task_config& c, F&& f) {
+  return detail::with_configured<true>(c, std::forward<F>(f));
+}
+
+}  // namespace dtplan
