@@ -25,6 +25,7 @@
 #include <dtplan/fwd.hpp>
 #include <dtplan/policy/alpha_vector_policy.hpp>
 #include <dtplan/solver/belief.hpp>
+#include <dtplan/solver/point_based_backup.hpp>
 #include <dtplan/solver/point_based_result.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
@@ -328,20 +329,7 @@ class sarsop_engine {
       (void)lower(c.node);
       alpha_for_obs_[c.observation] = nodes_[c.node].best_alpha;
     }
-    const std::size_t ns = m_.num_states();
-    for (std::size_t s2 = 0; s2 < ns; ++s2) {
-      real x = 0.0;
-      for (auto [o, q] : m_.observation(a, static_cast<state_index>(s2))) x += q * alphas_[alpha_for_obs_[o]].values[s2];
-      w_[s2] = x;
-    }
-    alpha_vector alpha;
-    alpha.action = a;
-    alpha.values.resize(ns);
-    for (std::size_t s = 0; s < ns; ++s) {
-      real x = 0.0;
-      for (auto [s2, t] : m_.transition(static_cast<state_index>(s), a)) x += t * w_[s2];
-      alpha.values[s] = m_.reward(static_cast<state_index>(s), a) + gamma_ * x;
-    }
+    alpha_vector alpha = backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_);
     alphas_.push_back(std::move(alpha));
   }
 
