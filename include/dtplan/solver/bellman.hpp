@@ -44,17 +44,17 @@ class bellman_operator {
   [[nodiscard]] real discount() const noexcept { return discount_; }
   [[nodiscard]] const M& model() const noexcept { return m_; }
 
-  /// Σ_s' T(s'|s,a) V(s').
+  /// Σ_s' T(s'|s,a) V(s'). Summed with four independent partial sums (k mod 4), in the same order
+  /// on both paths: rows are short (a few successors), and one accumulator would make the sum wait
+  /// on the latency of every multiply-add in turn.
   [[nodiscard]] real expectation(state_index s, action_index a, const real* v) const {
     if constexpr (TabularMdp<M>) {
       const std::size_t row = std::size_t{s} * num_actions_ + a;
-      real acc = 0.0;
-      for (nnz_index k = offsets_[row], e = offsets_[row + 1]; k < e; ++k) acc += probabilities_[k] * v[columns_[k]];
-      return acc;
+      const nnz_index first = offsets_[row];
+      return sum4(offsets_[row + 1] - first, [&](std::size_t k) { return probabilities_[first + k] * v[columns_[first + k]]; });
     } else {
-      real acc = 0.0;
-      for (auto [next, p] : m_.transition(s, a)) acc += p * v[next];
-      return acc;
+      const auto d = m_.transition(s, a);
+      return sum4(d.size(), [&](std::size_t k) { return d.probability(k) * v[d.index(k)]; });
     }
   }
 
@@ -82,6 +82,20 @@ class bellman_operator {
   }
 
  private:
+  template <class Term>
+  static real sum4(std::size_t count, Term term) {
+    real a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    std::size_t k = 0;
+    for (; k + 4 <= count; k += 4) {
+      a0 += term(k);
+      a1 += term(k + 1);
+      a2 += term(k + 2);
+      a3 += term(k + 3);
+    }
+    for (; k < count; ++k) a0 += term(k);
+    return (a0 + a1) + (a2 + a3);
+  }
+
   const M& m_;
   action_index num_actions_;
   real discount_;
