@@ -11,12 +11,13 @@
 #include <dtplan/solver/successor_graph.hpp>
 #include <dtplan/solver/topological_value_iteration.hpp>
 #include <dtplan/solver/value_iteration.hpp>
-// POMDPs: beliefs, bounds (blind, QMDP, FIB, sawtooth), SARSOP-like point-based solver, PBVI, Perseus, evaluation.
+// POMDPs: beliefs, bounds (blind, QMDP, FIB, sawtooth), SARSOP-like point-based solver, PBVI, Perseus, POMCP, evaluation.
 #include <dtplan/solver/belief.hpp>
 #include <dtplan/solver/pbvi.hpp>
 #include <dtplan/solver/point_based_backup.hpp>
 #include <dtplan/solver/point_based_result.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/pomcp.hpp>
 #include <dtplan/solver/pomdp_evaluation.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
