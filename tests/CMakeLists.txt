@@ -14,7 +14,7 @@ target_compile_definitions(dtplan_test_main PUBLIC
 target_compile_options(dtplan_test_main PUBLIC -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
 
-set(DTPLAN_TEST_GROUPS core io solver pomdp verify robot task sim)
+set(DTPLAN_TEST_GROUPS core io solver pomdp verify synthesis robot task sim)
 foreach(group IN LISTS DTPLAN_TEST_GROUPS)
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${group}/*.cpp)
   if(_sources)
