@@ -46,3 +46,8 @@ target_compile_options(test_headers PRIVATE -O0 -Wall -Wextra)
 add_test(NAME "headers: each public header compiles alone" COMMAND test_headers)
 
 add_subdirectory(package)
+
+option(DTPLAN_BUILD_FUZZERS "Build the libFuzzer targets of the file readers (clang only)" OFF)
+if(DTPLAN_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

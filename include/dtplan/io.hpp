@@ -2,4 +2,5 @@
 /// \file
 /// Module header of io/: model and policy files.
 #include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/read_model.hpp>

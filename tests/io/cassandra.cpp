@@ -2,6 +2,7 @@
 // files against the sizes SARSOP's header script recorded (facts/sarsop.md), round trips,
 // and the corpus of malformed files in tests/data/bad with their exact messages.
 #include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/read_model.hpp>
 #include <dtplan/model/check_model.hpp>
 
@@ -51,7 +52,7 @@ real o_of(const sparse_pomdp& m, action_index a, state_index s2, observation_ind
 }
 
 /// Same sizes, and every probability and reward equal within `eps`.
-void require_same(const sparse_mdp& a, const sparse_mdp& b, real eps = 1e-12) {
+void require_same(const sparse_mdp& a, const sparse_mdp& b, real eps = 1e-12, bool same_convention = true) {
   REQUIRE(a.num_states() == b.num_states());
   REQUIRE(a.num_actions() == b.num_actions());
   REQUIRE(a.num_transitions() == b.num_transitions());
@@ -75,10 +76,10 @@ void require_same(const sparse_mdp& a, const sparse_mdp& b, real eps = 1e-12) {
   }
   CHECK(a.metadata().state_names == b.metadata().state_names);
   CHECK(a.metadata().action_names == b.metadata().action_names);
-  CHECK(a.metadata().rewards_were_costs == b.metadata().rewards_were_costs);
+  if (same_convention) CHECK(a.metadata().rewards_were_costs == b.metadata().rewards_were_costs);
 }
-void require_same(const sparse_pomdp& a, const sparse_pomdp& b, real eps = 1e-12) {
-  require_same(a.as_mdp(), b.as_mdp(), eps);
+void require_same(const sparse_pomdp& a, const sparse_pomdp& b, real eps = 1e-12, bool same_convention = true) {
+  require_same(a.as_mdp(), b.as_mdp(), eps, same_convention);
   REQUIRE(a.num_observations() == b.num_observations());
   REQUIRE(a.num_observation_entries() == b.num_observation_entries());
   for (action_index x = 0; x < a.num_actions(); ++x)
@@ -369,7 +370,8 @@ TEST_CASE("every valid benchmark .pomdp parses with SARSOP's sizes, checks, and 
   for (const auto& b : benchmark_models) {
     const auto f = test::benchmark_file(std::string("pomdp/") + b.file);
     if (!f) continue;
-    CAPTURE(b.file);
+    const std::string file = b.file;
+    CAPTURE(file);
     const sparse_pomdp m = read_pomdp(*f);
     CHECK(m.num_states() == b.states);
     CHECK(m.num_actions() == b.actions);
@@ -379,7 +381,11 @@ TEST_CASE("every valid benchmark .pomdp parses with SARSOP's sizes, checks, and 
     strict.tolerance = 1e-12;  // renormalised rows sum to one
     const auto report = check_model(m, strict);
     CHECK_MESSAGE(report.ok(), report.to_string());
-    if (m.num_transitions() < 200000) require_same(m, round_trip(m));
+    require_same(m, round_trip(m));
+    std::ostringstream x;
+    write_pomdpx(m, x);
+    // POMDPX has rewards only: a cost model comes back as its (negated) rewards.
+    require_same(m, parse_pomdpx(x.str(), "written.pomdpx"), 1e-12, false);
     ++parsed;
   }
   CHECK(parsed == std::size(benchmark_models));

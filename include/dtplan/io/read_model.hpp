@@ -7,6 +7,7 @@
 /// `.mdp` all work, whatever their case).
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/detail_text.hpp>
+#include <dtplan/io/pomdpx.hpp>
 
 #include <filesystem>
 #include <variant>
@@ -15,7 +16,11 @@ namespace dtplan {
 
 [[nodiscard]] inline std::variant<sparse_mdp, sparse_pomdp> read_model(const std::filesystem::path& path,
                                                                        const cassandra_options& options = {}) {
-  cassandra_model m = read_cassandra(path, options);
+  const std::string text = io_detail::read_whole_file(path);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string::npos && text[first] == '<'))
+    return parse_pomdpx(text, path.string(), options);
+  cassandra_model m = parse_cassandra(text, path.string(), options);
   return std::move(m.model);
 }
 
