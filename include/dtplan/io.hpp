@@ -1,6 +1,7 @@
 #pragma once
 /// \file
 /// Module header of io/: model and policy files.
+#include <dtplan/io/appl_policy.hpp>
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/read_model.hpp>
