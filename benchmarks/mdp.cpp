@@ -151,8 +151,8 @@ void bm_sweep(benchmark::State& state) {
   state.SetLabel(instances[i].name);
 }
 
-enum algorithm { vi, gs, mpi, topo };
-const char* const algorithm_names[] = {"vi", "gs", "mpi", "topological"};
+enum algorithm { vi, gs, mpi, topo, pi };
+const char* const algorithm_names[] = {"vi", "gs", "mpi", "topological", "pi"};
 
 void bm_solve(benchmark::State& state) {
   const int i = static_cast<int>(state.range(0));
@@ -169,6 +169,7 @@ void bm_solve(benchmark::State& state) {
       case gs: r = solve(value_iteration{.epsilon = 1e-6, .order = sweep_order::gauss_seidel}, m); break;
       case mpi: r = solve(policy_iteration{.epsilon = 1e-6, .evaluation_sweeps = 30}, m); break;
       case topo: r = solve(topological_value_iteration{.epsilon = 1e-6}, m); break;
+      case pi: r = solve(policy_iteration{.epsilon = 1e-6, .exact_evaluation = true}, m); break;
     }
     peak = std::max(peak, heap_peak.load() - base);
     benchmark::DoNotOptimize(r.values.data());
@@ -190,7 +191,8 @@ void sweep_args(benchmark::internal::Benchmark* b) {
 }
 void solve_args(benchmark::internal::Benchmark* b) {
   for (int i = 0; i < 6; ++i)
-    for (int a = 0; a < 4; ++a) b->Args({i, a});
+    for (int a = 0; a < 5; ++a)
+      if (a != pi || i == 3 || i == 4) b->Args({i, a});  // exact PI: the grids only (LU fill-in)
 }
 
 BENCHMARK(bm_sweep)->Apply(sweep_args)->Unit(benchmark::kMillisecond)->MinTime(0.5);

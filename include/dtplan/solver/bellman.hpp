@@ -70,6 +70,62 @@ class bellman_operator {
     return reward(s, a) + discount_ * expectation(s, a, v);
   }
 
+  /// T(s|s,a), the self-loop probability (zero when s is not a successor).
+  [[nodiscard]] real self_loop(state_index s, action_index a) const {
+    if constexpr (TabularMdp<M>) {
+      const std::size_t row = std::size_t{s} * num_actions_ + a;
+      for (nnz_index k = offsets_[row], e = offsets_[row + 1]; k < e; ++k)
+        if (columns_[k] == s) return probabilities_[k];
+      return 0.0;
+    } else {
+      const auto d = m_.transition(s, a);
+      for (std::size_t k = 0; k < d.size(); ++k)
+        if (d.index(k) == s) return d.probability(k);
+      return 0.0;
+    }
+  }
+
+  /// The fixed point in V(s) of Q(s, a) with the other states' values held: with p = T(s|s,a),
+  /// [R(s,a) + γ Σ_{t≠s} T(t|s,a) V(t)] / (1 − γp) — Gauss–Seidel for the linear system, which divides
+  /// by the diagonal. Equals `q` when there is no self-loop; when γp = 1 it falls back to `q`.
+  [[nodiscard]] real q_in_place(state_index s, action_index a, const real* v) const {
+    // One pass: the expectation (in `expectation`'s order) and the self-loop probability together.
+    real p = 0.0, full;
+    if constexpr (TabularMdp<M>) {
+      const std::size_t row = std::size_t{s} * num_actions_ + a;
+      const nnz_index first = offsets_[row];
+      full = sum4(offsets_[row + 1] - first, [&](std::size_t k) {
+        const state_index t = columns_[first + k];
+        const real pk = probabilities_[first + k];
+        p = t == s ? pk : p;
+        return pk * v[t];
+      });
+    } else {
+      const auto d = m_.transition(s, a);
+      full = sum4(d.size(), [&](std::size_t k) {
+        const auto t = d.index(k);
+        const real pk = d.probability(k);
+        p = t == s ? pk : p;
+        return pk * v[t];
+      });
+    }
+    if (p == 0.0 || discount_ * p >= 1.0) return reward(s, a) + discount_ * full;
+    return (reward(s, a) + discount_ * (full - p * v[s])) / (1.0 - discount_ * p);
+  }
+
+  /// max_a of `q_in_place` and its argmax: the exact solution for state s given the others. As a map of
+  /// the other states' values it is monotone and raises by at most γc when they rise by c ≥ 0
+  /// (the factor is γ(1−p)/(1−γp) ≤ γ), and V* is its fixed point: the bounds of Gauss–Seidel hold for it.
+  [[nodiscard]] backup_result backup_in_place(state_index s, const real* v) const {
+    backup_result best{-std::numeric_limits<real>::infinity(), 0};
+    for (action_index a = 0; a < num_actions_; ++a) {
+      const real value = q_in_place(s, a, v);
+      if (value > best.value) best = {value, a};
+    }
+    if (!(best.value > -std::numeric_limits<real>::infinity())) best.value = q_in_place(s, 0, v);
+    return best;
+  }
+
   /// max_a Q(s, a) and its argmax.
   [[nodiscard]] backup_result backup(state_index s, const real* v) const {
     backup_result best{-std::numeric_limits<real>::infinity(), 0};

@@ -59,13 +59,14 @@ template <Mdp M>
   return {v.data(), v.data() + v.size()};
 }
 
-/// k in-place (Gauss–Seidel) sweeps of V ← R_π + γ P_π V. O(k · Σ_s |supp T(·|s,π(s))|), no allocation.
+/// k Gauss–Seidel sweeps (self-loops divided out) of V = R_π + γ P_π V.
+/// O(k · Σ_s |supp T(·|s,π(s))|), no allocation.
 template <Mdp M>
 void evaluate_policy_sweeps(const bellman_operator<M>& op, const deterministic_policy& pi, std::span<real> values,
                             std::size_t sweeps) {
   const std::size_t n = values.size();
   for (std::size_t k = 0; k < sweeps; ++k)
-    for (state_index s = 0; s < n; ++s) values[s] = op.q(s, pi[s], values.data());
+    for (state_index s = 0; s < n; ++s) values[s] = op.q_in_place(s, pi[s], values.data());
 }
 
 }  // namespace dtplan

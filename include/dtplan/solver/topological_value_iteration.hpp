@@ -9,7 +9,9 @@
 /// affine maps of slope γp < 1 is the largest of their fixed points). Acyclic models are thus solved
 /// exactly in one backward pass. A larger component C is swept Gauss–Seidel with the values of its
 /// successor components fixed, and stopped with the one-sided bounds of value_iteration.hpp, which hold
-/// for the sub-problem (its operator is monotone with V(C) + c ↦ at most LV + γc for c ≥ 0).
+/// for the sub-problem (its operator is monotone with V(C) + c ↦ at most LV + γc for c ≥ 0). A closed
+/// component (no transition leaves it) is an MDP of its own: it is swept Jacobi and stopped by McQueen's
+/// two-sided bounds, as value_iteration does.
 ///
 /// Error bookkeeping (sound): let e(C) bound the error of component C. If C's successor components have
 /// errors ≤ δ, the exact solution of C's sub-problem moves by at most γδ (its rows put mass ≤ 1 outside
@@ -98,6 +100,7 @@ template <Mdp M>
   std::vector<real> values(n, 0.0);
   std::vector<action_index> actions(n, 0);
   std::vector<real> error(num_components, 0.0);
+  std::vector<real> scratch;  // Jacobi check sweeps of closed components
   const real c = g < 1.0 ? g / (1.0 - g) : 0.0;
   std::size_t backups = 0;
   std::optional<solver_status> status;
@@ -105,11 +108,12 @@ template <Mdp M>
 
   for (std::size_t k = 0; k < num_components && !status; ++k) {
     const std::span<const state_index> states(members.data() + first[k], first[k + 1] - first[k]);
-    real delta = 0.0;  // largest error of a successor component
+    real delta = 0.0;    // largest error of a successor component
+    bool closed = true;  // no transition leaves the component
     for (state_index s : states)
       for (action_index a = 0; a < num_actions; ++a)
         for (auto [t, p] : m.transition(s, a))
-          if (p > 0.0 && comp[t] != k) delta = std::max(delta, error[comp[t]]);
+          if (p > 0.0 && comp[t] != k) delta = std::max(delta, error[comp[t]]), closed = false;
 
     if (states.size() == 1) {
       const state_index s = states[0];
@@ -135,19 +139,36 @@ template <Mdp M>
       continue;
     }
 
-    // A cyclic component (γ < 1 here): Gauss–Seidel sweeps with one-sided bounds.
+    // A cyclic component (γ < 1 here): Gauss–Seidel sweeps with one-sided bounds. A closed component
+    // (nothing leaves it, e.g. the whole of a strongly connected model) is an MDP of its own, for which
+    // McQueen's two-sided bounds hold: it is swept Jacobi, which these bounds stop far earlier.
     const real target = std::max(cfg.epsilon - g * delta, cfg.epsilon * (1.0 - g));
     std::size_t sweeps = 0;
+    bool check = closed;  // Jacobi sweeps with two-sided bounds
+    if (closed && scratch.empty()) scratch.resize(n);
     for (;;) {
-      real d_min = 0.0, d_max = 0.0;
-      for (state_index s : states) {
-        const backup_result b = op.backup(s, values.data());
-        const real d = b.value - values[s];
-        values[s] = b.value;
-        actions[s] = b.action;
-        d_min = std::min(d_min, d);
-        d_max = std::max(d_max, d);
-        if (std::isnan(d)) d_min = d_max = d;
+      real d_min = std::numeric_limits<real>::infinity(), d_max = -d_min;
+      if (check) {
+        for (state_index s : states) {
+          const backup_result b = op.backup(s, values.data());
+          const real d = b.value - values[s];
+          scratch[s] = b.value;
+          actions[s] = b.action;
+          d_min = std::min(d_min, d);
+          d_max = std::max(d_max, d);
+          if (std::isnan(d)) d_min = d_max = d;
+        }
+        for (state_index s : states) values[s] = scratch[s];
+      } else {
+        for (state_index s : states) {
+          const backup_result b = op.backup_in_place(s, values.data());
+          const real d = b.value - values[s];
+          values[s] = b.value;
+          actions[s] = b.action;
+          d_min = std::min(d_min, d);
+          d_max = std::max(d_max, d);
+          if (std::isnan(d)) d_min = d_max = d;
+        }
       }
       ++sweeps;
       backups += states.size();
@@ -156,17 +177,20 @@ template <Mdp M>
         break;
       }
       out.residual = std::max(std::abs(d_min), std::abs(d_max));
-      const real half_width = 0.5 * c * (d_max - d_min);
+      const real lo = c * (check ? d_min : std::min(d_min, 0.0));
+      const real hi = c * (check ? d_max : std::max(d_max, 0.0));
+      const real half_width = 0.5 * (hi - lo);
       if (half_width <= target || sweeps >= cfg.max_iterations || sweeps >= cfg.stop.iterations ||
           clock.seconds() >= cfg.stop.seconds) {
         if (half_width > target)
           status = clock.seconds() >= cfg.stop.seconds ? solver_status::time_limit : solver_status::iteration_limit;
-        const real shift = 0.5 * c * (d_max + d_min);
+        const real shift = 0.5 * (hi + lo);
         for (state_index s : states) values[s] += shift;
         error[k] = g * delta + half_width;
         worst = std::max(worst, error[k]);
         break;
       }
+      check = closed;
     }
     if (cfg.progress)
       cfg.progress({.stage = "topological_value_iteration", .iteration = k + 1, .elapsed_s = clock.seconds(),

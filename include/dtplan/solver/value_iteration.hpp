@@ -16,12 +16,17 @@
 /// The residual rule ‖d‖∞ ≤ ε(1−γ)/(2γ) is the special case d_min = −d_max; on well-mixing models the span
 /// d_max − d_min shrinks much faster than ‖d‖∞, so this rule stops far earlier.
 ///
-/// Gauss–Seidel sweeps update V in place in state order: V' = GV. G is monotone, has V* as its fixed
-/// point, and for c ≥ 0, V ≤ W ≤ V + c ⇒ GW ≤ GV + γc (by induction along the sweep: each input of state s
-/// is raised by at most c — old values — or γc — values already updated). The constant-shift identity
+/// Gauss–Seidel sweeps update V in place in state order: V' = GV, where state s takes the exact solution
+/// of its own equation given the others (self-loops divided out, `bellman_operator::backup_in_place`).
+/// G is monotone, has V* as its fixed point, and for c ≥ 0, V ≤ W ≤ V + c ⇒ GW ≤ GV + γc (by induction
+/// along the sweep: each input of state s is raised by at most c — old values — or γc — values already
+/// updated — and the state's own map raises by at most γ times its inputs' rise). The constant-shift identity
 /// holds only as this inequality, so the bounds become one-sided: with d = GV − V,
 ///     V' + γ/(1−γ)·min(d_min, 0) ≤ V* ≤ V' + γ/(1−γ)·max(d_max, 0),
-/// by the same induction. The solver uses these for Gauss–Seidel (never McQueen's two-sided form).
+/// by the same induction. The solver uses these after Gauss–Seidel sweeps (never McQueen's two-sided form).
+/// Because the span d_max − d_min of Gauss–Seidel changes often shrinks long before max(d, 0) does, the
+/// solver also interleaves Jacobi sweeps (when that span predicts success, and on a sparse schedule), and stops on their two-sided
+/// McQueen bounds when they are narrow enough (a sound rule for any V).
 ///
 /// The returned policy π is the greedy action of the last sweep. With L_π V = V' (Jacobi) the same
 /// argument for the fixed-policy operator L_π gives V_π ≥ V' + γ/(1−γ) d_min, the lower end of the
@@ -109,7 +114,7 @@ template <Mdp M>
 sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, real* values, action_index* actions, std::size_t n) {
   sweep_stats st;
   for (state_index s = 0; s < n; ++s) {
-    const backup_result b = op.backup(s, values);
+    const backup_result b = op.backup_in_place(s, values);
     const real d = b.value - values[s];
     values[s] = b.value;
     actions[s] = b.action;
@@ -181,7 +186,7 @@ template <Mdp M>
 
   mdp_solution out;
   std::vector<real> values = detail::initial_vector(m, cfg.initial_values);
-  std::vector<real> scratch(jacobi ? n : 0);
+  std::vector<real> scratch(jacobi || g < 1.0 ? n : 0);
   std::vector<action_index> actions(n, 0);
 
   std::optional<absorption_analysis> absorption;
@@ -194,9 +199,12 @@ template <Mdp M>
 
   std::optional<solver_status> status;
   real shift = 0.0;
+  bool check = false;             // Gauss–Seidel: the next sweep is a Jacobi check sweep
+  std::size_t next_check = 0, check_gap = 1;
   while (!status) {
     detail::sweep_stats st;
-    if (jacobi) {
+    const bool two_sided = jacobi || check;
+    if (two_sided) {
       st = detail::jacobi_sweep(op, values.data(), scratch.data(), actions.data(), n);
       values.swap(scratch);
     } else {
@@ -212,11 +220,18 @@ template <Mdp M>
     out.residual = std::max(std::abs(st.d_min), std::abs(st.d_max));
     real half_width = std::numeric_limits<real>::infinity();
     if (g < 1.0) {
-      const real lo = c * (jacobi ? st.d_min : std::min(st.d_min, 0.0));
-      const real hi = c * (jacobi ? st.d_max : std::max(st.d_max, 0.0));
+      const real lo = c * (two_sided ? st.d_min : std::min(st.d_min, 0.0));
+      const real hi = c * (two_sided ? st.d_max : std::max(st.d_max, 0.0));
       half_width = 0.5 * (hi - lo);
       shift = 0.5 * (hi + lo);
       if (half_width <= cfg.epsilon) status = solver_status::converged;
+      // Gauss–Seidel: a Jacobi sweep checks McQueen's two-sided bounds (and advances V like any sweep)
+      // when the span of the Gauss–Seidel changes suggests they hold, and on a schedule whose gaps grow
+      // by half each time (sweeps 1, 2, 3, 5, 8, 12, …), so checks are a shrinking fraction of the sweeps.
+      if (!jacobi) {
+        if (check) next_check = out.iterations + check_gap, check_gap += (check_gap + 1) / 2;
+        check = !status && (0.5 * c * (st.d_max - st.d_min) <= cfg.epsilon || out.iterations >= next_check);
+      }
     } else if (absorption->all_policies_proper()) {
       if (out.residual <= cfg.epsilon * 1e-3) status = solver_status::converged;  // certified below
     } else if (out.residual == 0.0) {
