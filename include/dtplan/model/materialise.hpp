@@ -157,3 +157,27 @@ template <Pomdp M>
 }
 
 }  // namespace dtplan
+
+namespace dtplan {
+
+/// The MDP as a POMDP with full observability: one observation per state, O(s′ | a, s′) = 1
+/// (how the paper's DDL generator wrote its MDPs for a POMDP planner). Observation names are the
+/// state names when the MDP has them. Complexity: O(|A|·|S|) on top of a copy of the tables.
+[[nodiscard]] inline sparse_pomdp fully_observable(const sparse_mdp& m) {
+  const std::size_t ns = m.num_states(), na = m.num_actions();
+  std::vector<nnz_index> offsets(na * ns + 1);
+  std::vector<observation_index> columns(na * ns);
+  for (std::size_t r = 0; r <= na * ns; ++r) offsets[r] = r;
+  for (std::size_t a = 0; a < na; ++a)
+    for (std::size_t s = 0; s < ns; ++s) columns[a * ns + s] = static_cast<observation_index>(s);
+  model_metadata meta = m.metadata();
+  if (!meta.state_names.empty() && meta.observation_names.empty())
+    for (const auto& n : meta.state_names) meta.observation_names.push_back("o_" + n);
+  sparse_mdp copy(m.num_states(), m.num_actions(), {m.row_offsets().begin(), m.row_offsets().end()},
+                  {m.columns().begin(), m.columns().end()}, {m.probabilities().begin(), m.probabilities().end()},
+                  {m.rewards().begin(), m.rewards().end()}, m.discount(), m.initial_distribution(), std::move(meta));
+  return sparse_pomdp(std::move(copy), static_cast<observation_index>(ns), std::move(offsets), std::move(columns),
+                      std::vector<real>(na * ns, 1.0));
+}
+
+}  // namespace dtplan

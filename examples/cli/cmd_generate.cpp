@@ -1,0 +1,123 @@
+// dtplan generate CONFIG.json OUT.pomdp|OUT.pomdpx|OUT.mdp [--json]
+//
+// The paper's Domain Generator and DDL Generator in one step: reads a catch-task
+// configuration, builds the composed task, materialises its tables and writes them in the
+// format named by the output's extension. An MDP configuration written as .pomdp or .pomdpx
+// becomes a POMDP with full observability (one observation per state), as the paper's system
+// wrote its MDPs for APPL; a POMDP configuration written as .mdp keeps its MDP part.
+#include "command.hpp"
+
+#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/task_config.hpp>
+#include <dtplan/model/materialise.hpp>
+#include <dtplan/problems/catch_task.hpp>
+#if __has_include(<dtplan/io/pomdpx.hpp>)
+#include <dtplan/io/pomdpx.hpp>
+#define DTPLAN_GENERATE_POMDPX 1
+#endif
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <variant>
+
+namespace {
+
+struct generate_options {
+  std::string config;
+  std::string output;
+  bool json = false;
+};
+
+void run_generate(const generate_options& o) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(o.output).extension().string();
+  if (ext != ".pomdp" && ext != ".pomdpx" && ext != ".mdp")
+    throw dtplan::error({.message = "cannot tell the output format from the file name",
+                         .expected = "OUT.pomdp, OUT.pomdpx or OUT.mdp", .found = o.output});
+#ifndef DTPLAN_GENERATE_POMDPX
+  if (ext == ".pomdpx") throw dtplan::error("POMDPX output is not available in this build; write OUT.pomdp");
+#endif
+  const auto start = std::chrono::steady_clock::now();
+  const dtplan::task_config config = dtplan::read_task_config(o.config);
+  const bool is_pomdp = config.model == "pomdp";
+  // The tables: a POMDP for a POMDP configuration, else an MDP.
+  std::variant<dtplan::sparse_mdp, dtplan::sparse_pomdp> tables;
+  if (is_pomdp && ext != ".mdp") {
+    tables = dtplan::with_task(config, [](const auto& task) {
+      if constexpr (dtplan::Pomdp<std::decay_t<decltype(task)>>) return dtplan::materialise(task, {.names = true});
+      else return dtplan::sparse_pomdp{};  // not reached: the configuration says pomdp
+    });
+  } else {
+    tables = dtplan::with_task_mdp(config, [](const auto& task) { return dtplan::materialise(task, {.names = true}); });
+  }
+  const double generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto write_start = std::chrono::steady_clock::now();
+  std::size_t states = 0, actions = 0, observations = 0, transitions = 0;
+  if (auto* m = std::get_if<dtplan::sparse_mdp>(&tables)) {
+    states = m->num_states();
+    actions = m->num_actions();
+    transitions = m->num_transitions();
+    if (ext == ".mdp") {
+      dtplan::write_mdp(*m, fs::path(o.output));
+    } else {
+      const dtplan::sparse_pomdp full = dtplan::fully_observable(*m);
+      observations = full.num_observations();
+      if (ext == ".pomdp") dtplan::write_pomdp(full, fs::path(o.output));
+#ifdef DTPLAN_GENERATE_POMDPX
+      else dtplan::write_pomdpx(full, fs::path(o.output));
+#endif
+    }
+  } else {
+    const auto& p = std::get<dtplan::sparse_pomdp>(tables);
+    states = p.num_states();
+    actions = p.num_actions();
+    observations = p.num_observations();
+    transitions = p.num_transitions();
+    if (ext == ".pomdp") dtplan::write_pomdp(p, fs::path(o.output));
+#ifdef DTPLAN_GENERATE_POMDPX
+    else dtplan::write_pomdpx(p, fs::path(o.output));
+#endif
+  }
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+
+  if (o.json) {
+    nlohmann::json out{{"config", o.config},
+                       {"name", config.name},
+                       {"model", is_pomdp && ext != ".mdp" ? "pomdp" : "mdp"},
+                       {"output", o.output},
+                       {"format", ext.substr(1)},
+                       {"states", states},
+                       {"actions", actions},
+                       {"observations", observations},
+                       {"transitions", transitions},
+                       {"fully_observable", !is_pomdp && ext != ".mdp"},
+                       {"time_s", generation_s},
+                       {"write_time_s", write_s}};
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%s: %zu states, %zu actions", config.name.empty() ? o.config.c_str() : config.name.c_str(), states,
+                actions);
+    if (observations) std::printf(", %zu observations", observations);
+    std::printf(", %zu transitions; generated in %.3f s, written to %s in %.3f s\n", transitions, generation_s,
+                o.output.c_str(), write_s);
+  }
+  dtplan::cli::set_exit_status(dtplan::cli::ok);
+}
+
+const bool registered = dtplan::cli::register_command(
+    {.name = "generate", .order = 20, .setup = [](CLI::App& app) {
+       auto o = std::make_shared<generate_options>();
+       auto* cmd = app.add_subcommand("generate", "Generate a catch-task model from a JSON configuration (Domain + DDL Generator)");
+       cmd->add_option("config", o->config, "task configuration (JSON)")->required()->check(CLI::ExistingFile);
+       cmd->add_option("output", o->output, "output model: OUT.pomdp, OUT.pomdpx or OUT.mdp")->required();
+       cmd->add_flag("--json", o->json, "print the figures as JSON");
+       cmd->callback([o] { run_generate(*o); });
+     }});
+
+}  // namespace
