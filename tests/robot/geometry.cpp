@@ -1,5 +1,6 @@
 // Geometry: distances checked against closed forms that do not use GJK or libccd.
 #include <dtplan/geometry.hpp>
+#include <dtplan/kinematics/icub_arm.hpp>
 
 #include <doctest/doctest.h>
 
@@ -263,4 +264,31 @@ TEST_CASE("human_forearm: a 0.30 m cylinder from the hand at elbow angle phi") {
   CHECK(end.b.y() == doctest::Approx(hand.y() + 0.15));
   CHECK((start.a - start.b).norm() == doctest::Approx(0.30));
   CHECK_THROWS_AS((void)human_forearm(hand, 1.0, {.length = 0.0}), error);
+}
+
+TEST_CASE("icub_arm_shapes: capsules and palm on the FK frames, and their distance to a forearm") {
+  const auto arm = make_icub_arm();
+  const auto shapes = icub_arm_shapes(arm, icub_arm::joint_vector::Zero());
+  const auto& upper = std::get<capsule>(shapes[0]);
+  const auto& fore = std::get<capsule>(shapes[1]);
+  const auto& palm = std::get<oriented_box>(shapes[2]);
+  // Frame origins at q = 0 (facts icub.md §2.2): shoulder, elbow, wrist, palm.
+  CHECK((upper.a - vec3(-0.0108, 0.1101, 0.1753)).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((upper.b - vec3(-0.0108, 0.1101, 0.0230)).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((fore.a - vec3(-0.0258, 0.1101, 0.0230)).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((fore.b - vec3(-0.0108, 0.1101, -0.1143)).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((palm.centre - vec3(-0.0108, 0.0941, -0.1768)).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK(upper.radius == 0.026);
+  CHECK(fore.radius == 0.02);
+  CHECK((upper.a - upper.b).norm() == doctest::Approx(0.15228).epsilon(1e-3));  // the upper-arm DH length
+  // A vertical human forearm in front of the hanging arm: its side faces the robot
+  // forearm's elbow end, so the closed-form segment distance minus both radii is exact.
+  const cylinder human{{-0.3, 0.1101, -0.3}, {-0.3, 0.1101, 0.2}, 0.02};
+  const std::array<shape, 1> humans{human};
+  const auto r = min_distance(shapes, humans);
+  CHECK(r.index_a == 1);
+  CHECK(r.distance == doctest::Approx(segment_segment_distance(fore.a, fore.b, human.a, human.b) - 0.04).epsilon(1e-9));
+  // Moving the human forearm through the robot's forearm makes the distance negative.
+  const std::array<shape, 1> through{cylinder{{-0.02, 0.1101, -0.05}, {-0.02, 0.3, -0.05}, 0.02}};
+  CHECK(min_distance(shapes, through).distance < 0.0);
 }
