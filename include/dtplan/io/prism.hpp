@@ -85,6 +85,16 @@ inline std::string read_whole_file(std::filesystem::path path) {
     const std::string command = "gzip -dc " + quoted + " 2>/dev/null";
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) throw error({.message = "cannot run gzip to decompress", .where = {path.string()}});
+    {
+      // The gzip trailer holds the uncompressed size modulo 2^32: reserve it, so the text is not copied as it grows.
+      std::ifstream raw(path, std::ios::binary | std::ios::ate);
+      if (raw && raw.tellg() >= 4) {
+        raw.seekg(-4, std::ios::end);
+        unsigned char size[4] = {};
+        raw.read(reinterpret_cast<char*>(size), 4);
+        out.reserve(std::size_t{size[0]} | std::size_t{size[1]} << 8 | std::size_t{size[2]} << 16 | std::size_t{size[3]} << 24);
+      }
+    }
     char buffer[1 << 16];
     std::size_t got = 0;
     while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, got);
@@ -257,11 +267,16 @@ inline std::size_t find_transition(const sparse_dtmc& d, state_index s, state_in
 
 }  // namespace detail::prism_text
 
-/// The transitions of a `.tra` text; labels and rewards come separately. `source` names it in errors.
-/// \param actions receives one action label per non-zero (empty strings when unlabelled); may be null.
-[[nodiscard]] inline sparse_dtmc parse_prism_tra(std::string_view text, const std::string& source,
-                                                 const prism_read_options& options = {},
-                                                 std::vector<std::string>* actions = nullptr) {
+namespace detail::prism_text {
+struct tra_arrays {
+  state_index num_states = 0;
+  std::vector<nnz_index> offsets;
+  std::vector<state_index> columns;
+  std::vector<real> values;
+};
+
+inline tra_arrays parse_tra(std::string_view text, const std::string& source, const prism_read_options& options,
+                            std::vector<std::string>* actions) {
   detail::prism_text::line_reader in(text, source);
   if (!in.next_line())
     throw error({.message = "empty transition file", .where = {source}, .expected = "a line \"states transitions\""});
@@ -306,7 +321,10 @@ inline std::size_t find_transition(const sparse_dtmc& d, state_index s, state_in
     rows.push_back(static_cast<state_index>(i));
     cols.push_back(static_cast<state_index>(j));
     probs.push_back(p);
-    if (actions) labels.push_back(std::move(action));
+    if (actions && any_action) {
+      labels.resize(rows.size() - 1);  // unlabelled rows before the first label
+      labels.push_back(std::move(action));
+    }
   }
   if (rows.size() != m)
     throw error({.message = "fewer transitions than the header announces", .where = {source, in.line_number()},
@@ -339,11 +357,11 @@ inline std::size_t find_transition(const sparse_dtmc& d, state_index s, state_in
       sum += probs[k];
       if (!columns.empty() && columns.size() > out_offsets[s] && columns.back() == cols[k]) {
         values.back() += probs[k];
-        if (actions && !labels[k].empty()) merged_actions.back() += (merged_actions.back().empty() ? "" : "+") + labels[k];
+        if (actions && any_action && !labels[k].empty()) merged_actions.back() += (merged_actions.back().empty() ? "" : "+") + labels[k];
       } else {
         columns.push_back(cols[k]);
         values.push_back(probs[k]);
-        if (actions) merged_actions.push_back(labels[k]);
+        if (actions && any_action) merged_actions.push_back(labels[k]);
       }
     }
     out_offsets[s + 1] = columns.size();
@@ -355,7 +373,17 @@ inline std::size_t find_transition(const sparse_dtmc& d, state_index s, state_in
                    .hint = "the row starts at this line"});
   }
   if (actions) *actions = any_action ? std::move(merged_actions) : std::vector<std::string>{};
-  return sparse_dtmc(num_states, std::move(out_offsets), std::move(columns), std::move(values),
+  return {num_states, std::move(out_offsets), std::move(columns), std::move(values)};
+}
+}  // namespace detail::prism_text
+
+/// The transitions of a `.tra` text (start: state 0); labels and rewards come separately. `source` names it in errors.
+/// \param actions receives one action label per non-zero when the file has any (else it is left empty); may be null.
+[[nodiscard]] inline sparse_dtmc parse_prism_tra(std::string_view text, const std::string& source,
+                                                 const prism_read_options& options = {},
+                                                 std::vector<std::string>* actions = nullptr) {
+  detail::prism_text::tra_arrays a = detail::prism_text::parse_tra(text, source, options, actions);
+  return sparse_dtmc(a.num_states, std::move(a.offsets), std::move(a.columns), std::move(a.values),
                      sparse_distribution::point(0));
 }
 
@@ -497,10 +525,14 @@ inline void parse_prism_sta(std::string_view text, const std::string& source, st
 /// `.srew` with the i-th `.trew` (names from their headers; numbered when unnamed).
 [[nodiscard]] inline prism_model read_prism(const prism_files& files, const prism_read_options& options = {}) {
   prism_model out;
-  const std::string tra_text = detail::prism_text::read_whole_file(files.tra);
-  sparse_dtmc d = parse_prism_tra(tra_text, files.tra.string(), options, &out.actions);
+  detail::prism_text::tra_arrays a;
+  {
+    const std::string tra_text = detail::prism_text::read_whole_file(files.tra);
+    a = detail::prism_text::parse_tra(tra_text, files.tra.string(), options, &out.actions);
+  }
+  const state_index n = a.num_states;
   std::vector<std::pair<std::string, state_set>> labels;
-  if (!files.lab.empty()) labels = parse_prism_lab(detail::prism_text::read_whole_file(files.lab), files.lab.string(), d.num_states());
+  if (!files.lab.empty()) labels = parse_prism_lab(detail::prism_text::read_whole_file(files.lab), files.lab.string(), n);
   sparse_distribution initial = sparse_distribution::point(0);
   for (const auto& [name, set] : labels)
     if (name == "init" && !set.none()) {
@@ -510,12 +542,7 @@ inline void parse_prism_sta(std::string_view text, const std::string& source, st
     }
   model_metadata meta;
   meta.source = files.tra.string();
-  const std::size_t nnz = d.num_transitions();
-  const state_index n = d.num_states();
-  std::vector<nnz_index> offsets(d.row_offsets().begin(), d.row_offsets().end());
-  std::vector<state_index> columns(d.columns().begin(), d.columns().end());
-  std::vector<real> values(d.probabilities().begin(), d.probabilities().end());
-  out.dtmc = sparse_dtmc(n, std::move(offsets), std::move(columns), std::move(values), std::move(initial),
+  out.dtmc = sparse_dtmc(n, std::move(a.offsets), std::move(a.columns), std::move(a.values), std::move(initial),
                          std::move(labels), {}, {}, std::move(meta));
   const std::size_t structures = std::max(files.srew.size(), files.trew.size());
   for (std::size_t i = 0; i < structures; ++i) {
@@ -530,7 +557,6 @@ inline void parse_prism_sta(std::string_view text, const std::string& source, st
       if (r.name.empty()) r.name = detail::prism_text::reward_name_from_header(text);
       r.transition_rewards = parse_prism_trew(text, files.trew[i].string(), out.dtmc);
     }
-    (void)nnz;
     out.rewards.push_back(std::move(r));
   }
   if (!files.sta.empty())
