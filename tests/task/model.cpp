@@ -94,8 +94,9 @@ TEST_CASE("paper task: noise spreads the ball over neighbouring samples, truncat
   const real w1 = std::exp(-0.5), w2 = std::exp(-2.0), total = w2 + w1 + 1 + w1;  // offsets -1, 0, 1, 2
   const std::array<real, 4> expected{w1 / total, 1 / total, w1 / total, w2 / total};
   for (std::size_t i = 0; i < 4; ++i) {
-    CHECK(m.decode(t.index(i)).sample == i);
-    CHECK(t.probability(i) == doctest::Approx(expected[i]));
+    const auto k = m.decode(t.index(i)).sample;
+    REQUIRE(k < 4);
+    CHECK(t.probability(i) == doctest::Approx(expected[k]));
   }
 }
 

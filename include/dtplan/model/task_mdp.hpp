@@ -20,9 +20,11 @@
 /// `TaskConfig<C>` checks every slot where the user writes `mdp<C>`. The values sit in
 /// `mdp<C>::parameters`, an aggregate for designated initialisers; components are held by value.
 ///
-/// States: (hand cell c, grasp g, object sample k). With `grasp_states::all`,
-/// s = c + |cells|·(g + 2k) and |S| = |cells|·2·K; with `grasp_states::graspable` the
-/// grasp-off states come first (s = c + |cells|·k) and a grasp-on state exists only for the
+/// States: (hand cell c, grasp g, object sample k), with the samples numbered backwards,
+/// k̄ = K − 1 − k, so that the object's next samples have lower indices and one Gauss–Seidel
+/// sweep in index order sees the successors' new values first. With `grasp_states::all`,
+/// s = c + |cells|·(g + 2k̄) and |S| = |cells|·2·K; with `grasp_states::graspable` the
+/// grasp-off states come first (s = c + |cells|·k̄) and a grasp-on state exists only for the
 /// (c, k) pairs where the hand can grasp the object. Actions: a = m + |moves|·b, move m of the
 /// hand in grid steps and grasp bit b (the paper's 8 moves of ±1 step per axis × grasp = 16).
 ///
@@ -156,9 +158,9 @@ class mdp {
   [[nodiscard]] parts decode(state_index s) const noexcept {
     if (p_.grasp == grasp_states::all) {
       const std::size_t rest = s / cells_;
-      return {s % cells_, (rest & 1u) != 0, rest / 2};
+      return {s % cells_, (rest & 1u) != 0, samples_ - 1 - rest / 2};
     }
-    if (s < cells_ * samples_) return {s % cells_, false, s / cells_};
+    if (s < cells_ * samples_) return {s % cells_, false, samples_ - 1 - s / cells_};
     const std::size_t pair = grasp_on_pair_[s - cells_ * samples_];
     return {pair % cells_, true, pair / cells_};
   }
@@ -166,8 +168,9 @@ class mdp {
   /// The index of (cell, grasp, sample), or nothing when that grasp-on state does not exist.
   [[nodiscard]] std::optional<state_index> index_of(std::size_t cell, bool grasp, std::size_t sample) const {
     if (cell >= cells_ || sample >= samples_) return std::nullopt;
-    if (p_.grasp == grasp_states::all) return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * sample));
-    if (!grasp) return static_cast<state_index>(cell + cells_ * sample);
+    if (p_.grasp == grasp_states::all)
+      return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * (samples_ - 1 - sample)));
+    if (!grasp) return static_cast<state_index>(cell + cells_ * (samples_ - 1 - sample));
     const state_index s = grasp_on_index_[cell + cells_ * sample];
     if (s == no_state) return std::nullopt;
     return s;
@@ -310,9 +313,10 @@ class mdp {
     return (q.grasp && (f & catchable_bit)) || (f & unsafe_bit) || is_last_sample(q.sample);
   }
   [[nodiscard]] state_index successor(std::size_t cell, bool grasp, std::size_t k) const noexcept {
-    if (p_.grasp == grasp_states::all) return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * k));
+    if (p_.grasp == grasp_states::all)
+      return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * (samples_ - 1 - k)));
     if (grasp && catchable(cell, k)) return grasp_on_index_[cell + cells_ * k];
-    return static_cast<state_index>(cell + cells_ * k);
+    return static_cast<state_index>(cell + cells_ * (samples_ - 1 - k));
   }
 
   void validate() const {
