@@ -32,8 +32,8 @@ void require_discounted(const M& m, const std::string& algorithm) {
     throw error({.message = algorithm + " needs a discounted model (discount < 1)",
                  .found = "discount " + std::to_string(m.discount()),
                  .hint = "the total reward of an undiscounted POMDP is finite only with an absorbing goal or a "
-                         "finite horizon; give the model a discount below 1 (e.g. 0.95), or use "
-                         "solve(pbvi{.horizon = H}, m) for a finite horizon H"});
+                         "finite horizon; give the model a discount below 1 (e.g. 0.95; dtplan solve --discount G), "
+                         "or use solve(pbvi{.horizon = H}, m) for a finite horizon H"});
 }
 
 /// Iteration limits shared by the bound computations.
