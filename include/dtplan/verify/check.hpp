@@ -320,6 +320,28 @@ class checker {
   }
 
   interval_values bounded_until(const state_set& phi, const state_set& psi, std::uint64_t k) {
+    // A few steps: iterate on the whole chain in place of the rows (the precomputation and the
+    // restricted copy would cost more than the steps themselves).
+    if (k <= 32) {
+      std::vector<real> x(n_, 0.0), y(n_, 0.0);
+      psi.for_each([&](std::size_t s) { x[s] = 1.0; });
+      for (std::uint64_t step = 0; step < k; ++step) {
+        for (state_index s = 0; s < n_; ++s) {
+          if (psi.contains(s)) {
+            y[s] = 1.0;
+          } else if (!phi.contains(s)) {
+            y[s] = 0.0;
+          } else {
+            real sum = 0.0;
+            for_each_successor(graph(), s, [&](state_index t, real q) { sum += q * x[t]; });
+            y[s] = std::min(sum, real{1});
+          }
+        }
+        x.swap(y);
+        ++iterations_;
+      }
+      return {x, x};
+    }
     const state_set no = prob0(reverse(), phi, psi);
     interval_values v;
     v.lo.assign(n_, 0.0);
