@@ -33,14 +33,15 @@ struct materialise_options {
 
 namespace detail {
 
-template <class Row>
+/// Appends one row, checking it; `what()` names the row and is called only on an error.
+template <class Row, class What>
 void append_row(const Row& row, std::size_t num_columns, std::vector<std::uint32_t>& columns,
-                std::vector<real>& values, const std::string& what) {
+                std::vector<real>& values, const What& what) {
   real sum = 0.0;
   long long last = -1;
   for (auto [j, p] : row) {
     if (j >= num_columns || static_cast<long long>(j) <= last || !(p >= 0.0 && p <= 1.0))
-      throw error({.message = "malformed " + what,
+      throw error({.message = "malformed " + what(),
                    .expected = "indices below " + std::to_string(num_columns) +
                                ", strictly increasing, probabilities in [0, 1]",
                    .found = "index " + std::to_string(j) + " with probability " + std::to_string(p)});
@@ -51,7 +52,7 @@ void append_row(const Row& row, std::size_t num_columns, std::vector<std::uint32
     sum += p;
   }
   if (!(std::abs(sum - 1.0) <= default_sum_tolerance))
-    throw error({.message = what + " does not sum to one", .expected = "1 within 1e-9", .found = std::to_string(sum)});
+    throw error({.message = what() + " does not sum to one", .expected = "1 within 1e-9", .found = std::to_string(sum)});
 }
 
 template <class M>
@@ -66,14 +67,22 @@ sparse_mdp materialise_mdp(const M& m, const materialise_options& o) {
   offsets.push_back(0);
   std::vector<state_index> columns;
   std::vector<real> values, rewards(ns * na);
-  columns.reserve(ns * na * 2);
-  values.reserve(ns * na * 2);
+  {  // Reserve from a sample of rows spread over the states: regrowing ~10 MB arrays costs more than the rows.
+    std::size_t sampled = 0, entries = 0;
+    for (std::size_t s = 0; s < ns; s += std::max<std::size_t>(1, ns / 64), ++sampled)
+      for (std::size_t a = 0; a < na; ++a)
+        entries += m.transition(static_cast<state_index>(s), static_cast<action_index>(a)).size();
+    const std::size_t estimate = ns * na * (entries + sampled * na - 1) / (sampled * na) * 5 / 4 + 16;
+    columns.reserve(estimate);
+    values.reserve(estimate);
+  }
   for (std::size_t s = 0; s < ns; ++s) {
     for (std::size_t a = 0; a < na; ++a) {
       const auto si = static_cast<state_index>(s);
       const auto ai = static_cast<action_index>(a);
-      append_row(m.transition(si, ai), ns, columns, values,
-                 "transition row (state " + std::to_string(s) + ", action " + std::to_string(a) + ")");
+      append_row(m.transition(si, ai), ns, columns, values, [&] {
+        return "transition row (state " + std::to_string(s) + ", action " + std::to_string(a) + ")";
+      });
       const real r = m.reward(si, ai);
       if (!std::isfinite(r))
         throw error({.message = "reward R(" + std::to_string(s) + ", " + std::to_string(a) + ") is not finite",
@@ -136,7 +145,7 @@ template <Pomdp M>
   for (std::size_t a = 0; a < na; ++a)
     for (std::size_t s = 0; s < ns; ++s) {
       detail::append_row(m.observation(static_cast<action_index>(a), static_cast<state_index>(s)), no, columns, values,
-                         "observation row (action " + std::to_string(a) + ", next state " + std::to_string(s) + ")");
+                         [&] { return "observation row (action " + std::to_string(a) + ", next state " + std::to_string(s) + ")"; });
       offsets.push_back(columns.size());
     }
   if (options.names) {

@@ -75,8 +75,10 @@ class small_distribution {
   }
 
  private:
-  std::array<std::uint32_t, Capacity> indices_{};
-  std::array<real, Capacity> probabilities_{};
+  // Left uninitialised on purpose: only the first size_ entries are ever read, and zeroing
+  // 768 bytes per call would cost more than computing the successors.
+  std::array<std::uint32_t, Capacity> indices_;
+  std::array<real, Capacity> probabilities_;
   std::size_t size_ = 0;
 };
 

@@ -156,9 +156,10 @@ class mdp {
 
   /// The state's (cell, grasp, sample). Precondition: s < num_states().
   [[nodiscard]] parts decode(state_index s) const noexcept {
-    if (p_.grasp == grasp_states::all) {
-      const std::size_t rest = s / cells_;
-      return {s % cells_, (rest & 1u) != 0, samples_ - 1 - rest / 2};
+    if (p_.grasp == grasp_states::all) {  // 32-bit division: the hot path of every implicit sweep
+      const auto n = static_cast<std::uint32_t>(cells_);
+      const std::uint32_t rest = s / n;
+      return {s - rest * n, (rest & 1u) != 0, samples_ - 1 - rest / 2};
     }
     if (s < cells_ * samples_) return {s % cells_, false, samples_ - 1 - s / cells_};
     const std::size_t pair = grasp_on_pair_[s - cells_ * samples_];
@@ -182,23 +183,7 @@ class mdp {
   }
 
   /// The state spelled out (positions, distances, flags).
-  [[nodiscard]] task_state state(state_index s) const {
-    const parts q = decode(s);
-    const std::size_t pair = q.cell + cells_ * q.sample;
-    task_state t;
-    t.hand = hand_[q.cell];
-    t.grasp = q.grasp;
-    t.sample = q.sample;
-    t.ball = ball_[q.sample];
-    t.target = target_[q.sample];
-    t.human_distance = human_distance_.empty() ? std::numeric_limits<real>::infinity() : human_distance_[pair];
-    t.catchable = (flags_[pair] & catchable_bit) != 0;
-    t.unsafe = (flags_[pair] & unsafe_bit) != 0;
-    t.goal = t.catchable && q.grasp && !t.unsafe;
-    t.end = is_last_sample(q.sample);
-    t.terminal = t.goal || t.unsafe || t.end;
-    return t;
-  }
+  [[nodiscard]] task_state state(state_index s) const { return state_of(decode(s)); }
 
   [[nodiscard]] bool is_goal(state_index s) const noexcept {
     const parts q = decode(s);
@@ -213,21 +198,13 @@ class mdp {
 
   /// T(· | s, a), sorted by state index.
   [[nodiscard]] distribution_type transition(state_index s, action_index a) const {
+    distribution_type d;  // the one return value, so that it is constructed in place (NRVO)
     const parts q = decode(s);
-    if (terminal(q)) return distribution_type::point(s);
-    const auto& move = p_.moves[a % p_.moves.size()];
-    const bool grasp = a >= p_.moves.size();
-    if (grasp && !q.grasp && catchable(q.cell, q.sample))  // inelastic contact: grasp at this step
-      return distribution_type::point(*index_of(q.cell, true, q.sample));
-    distribution_type d;
-    const auto add_cell = [&](std::size_t cell, real pc) {
-      for (const auto& [k, pk] : next_samples_[q.sample]) d.add(successor(cell, grasp, k), pc * pk);
-    };
-    if constexpr (detail::deterministic_grid_controller<controller_type>) {
-      add_cell(static_cast<std::size_t>(p_.controller.next(q.cell, move)), 1.0);
-    } else {
-      for (auto [cell, pc] : p_.controller.apply(q.cell, move)) add_cell(cell, pc);
+    if (terminal(q)) {
+      d.add(s, 1.0);
+      return d;
     }
+    for_each_successor(q, a, [&d](state_index next, real p, const parts&) { d.add(next, p); });
     return d;
   }
 
@@ -239,11 +216,14 @@ class mdp {
 
   /// R(s, a) = Σ T(s′ | s, a) r(s, a, s′).
   [[nodiscard]] real reward(state_index s, action_index a) const {
-    if (is_terminal(s)) return 0.0;
-    const task_state from = state(s);
+    const parts q = decode(s);
+    if (terminal(q)) return 0.0;
+    const task_state from = state_of(q);
     const task_action act = action(a);
     real r = 0.0;
-    for (auto [next, p] : transition(s, a)) r += p * static_cast<real>(p_.reward(from, act, state(next)));
+    for_each_successor(q, a, [&](state_index, real p, const parts& n) {
+      r += p * static_cast<real>(p_.reward(from, act, state_of(n)));
+    });
     return r;
   }
 
@@ -259,7 +239,7 @@ class mdp {
     std::uniform_real_distribution<real> u(0.0, 1.0);
     std::size_t cell = 0;
     if constexpr (detail::deterministic_grid_controller<controller_type>) {
-      cell = static_cast<std::size_t>(p_.controller.next(q.cell, move));
+      cell = next_cell_[q.cell * p_.moves.size() + a % p_.moves.size()];
     } else {
       const auto outcomes = p_.controller.apply(q.cell, move);
       real x = u(rng), acc = 0.0;
@@ -303,6 +283,46 @@ class mdp {
  private:
   static constexpr std::uint8_t catchable_bit = 1, unsafe_bit = 2;
   static constexpr state_index no_state = std::numeric_limits<state_index>::max();
+
+  /// The state from its parts.
+  [[nodiscard]] task_state state_of(const parts& q) const {
+    const std::size_t pair = q.cell + cells_ * q.sample;
+    task_state t;
+    t.hand = hand_[q.cell];
+    t.grasp = q.grasp;
+    t.sample = q.sample;
+    t.ball = ball_[q.sample];
+    t.target = target_[q.sample];
+    t.human_distance = human_distance_.empty() ? std::numeric_limits<real>::infinity() : human_distance_[pair];
+    t.catchable = (flags_[pair] & catchable_bit) != 0;
+    t.unsafe = (flags_[pair] & unsafe_bit) != 0;
+    t.goal = t.catchable && q.grasp && !t.unsafe;
+    t.end = is_last_sample(q.sample);
+    t.terminal = t.goal || t.unsafe || t.end;
+    return t;
+  }
+
+  /// Calls f(next, probability, parts of next) for every successor of the non-terminal q under a.
+  template <class F>
+  void for_each_successor(const parts& q, action_index a, F&& f) const {
+    const std::size_t m = a % p_.moves.size();
+    const bool grasp = a >= p_.moves.size();
+    if (grasp && !q.grasp && catchable(q.cell, q.sample)) {  // inelastic contact: grasp at this step
+      f(*index_of(q.cell, true, q.sample), 1.0, parts{q.cell, true, q.sample});
+      return;
+    }
+    const auto add_cell = [&](std::size_t cell, real pc) {
+      for (const auto& [k, pk] : next_samples_[q.sample]) {
+        const bool g = grasp && (p_.grasp == grasp_states::all || catchable(cell, k));
+        f(successor(cell, g, k), pc * pk, parts{cell, g, k});
+      }
+    };
+    if constexpr (detail::deterministic_grid_controller<controller_type>) {
+      add_cell(next_cell_[q.cell * p_.moves.size() + m], 1.0);
+    } else {
+      for (auto [cell, pc] : p_.controller.apply(q.cell, p_.moves[m])) add_cell(cell, pc);
+    }
+  }
 
   [[nodiscard]] bool catchable(std::size_t cell, std::size_t k) const noexcept {
     return (flags_[cell + cells_ * k] & catchable_bit) != 0;
@@ -416,6 +436,13 @@ class mdp {
       }
       for (auto& e : out) e.second /= total;
     }
+    if constexpr (detail::deterministic_grid_controller<controller_type>) {
+      // A deterministic controller's moves, tabulated once: the sweeps then never call it.
+      next_cell_.resize(cells_ * p_.moves.size());
+      for (std::size_t c = 0; c < cells_; ++c)
+        for (std::size_t m = 0; m < p_.moves.size(); ++m)
+          next_cell_[c * p_.moves.size() + m] = static_cast<std::uint32_t>(p_.controller.next(c, p_.moves[m]));
+    }
     initial_ = *index_of(p_.workspace.index(p_.start_hand), false, 0);
   }
 
@@ -428,6 +455,7 @@ class mdp {
   std::vector<state_index> grasp_on_index_;
   std::vector<std::uint32_t> grasp_on_pair_;
   std::vector<std::vector<std::pair<std::size_t, real>>> next_samples_;
+  std::vector<std::uint32_t> next_cell_;  ///< deterministic controllers: cell · |moves| + move → next cell
 };
 
 }  // namespace dtplan

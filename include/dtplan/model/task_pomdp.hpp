@@ -74,7 +74,11 @@ class pomdp {
 
  private:
   [[nodiscard]] distribution_type sensed(state_index s) const {
-    if (obs_.sigma == 0.0 || obs_.neighbours == 1) return distribution_type::point(s);
+    distribution_type out;  // the one return value (NRVO)
+    if (obs_.sigma == 0.0 || obs_.neighbours == 1) {
+      out.add(s, 1.0);
+      return out;
+    }
     const auto q = mdp_.decode(s);
     const auto& grid = mdp_.params().workspace;
     const auto centre = grid.cell_of(q.cell);
@@ -106,7 +110,6 @@ class pomdp {
     }
     std::sort(candidates.begin(), candidates.end());
     const std::size_t n = std::min(obs_.neighbours, candidates.size());
-    distribution_type out;
     real total = 0.0;
     std::array<real, distribution_type::capacity> w{};
     for (std::size_t i = 0; i < n; ++i) {
@@ -114,7 +117,10 @@ class pomdp {
       w[i] = std::exp(-0.5 * z * z);
       total += w[i];
     }
-    if (!(total > 0.0)) return distribution_type::point(s);  // every weight underflowed (|mu| >> sigma)
+    if (!(total > 0.0)) {  // every weight underflowed (|mu| >> sigma)
+      out.add(s, 1.0);
+      return out;
+    }
     for (std::size_t i = 0; i < n; ++i) out.add(std::get<1>(candidates[i]), w[i] / total);
     return out;
   }
