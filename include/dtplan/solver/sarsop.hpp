@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <limits>
 #include <string>
@@ -45,7 +46,8 @@ namespace dtplan {
 /// Options of the SARSOP-like solver.
 struct sarsop {
   real precision = 1e-3;                  ///< target gap U(b0) − L(b0), SARSOP's default
-  double timeout_s = std::numeric_limits<double>::infinity();  ///< wall-clock limit, bounds included
+  double timeout_s = std::numeric_limits<double>::infinity();  ///< time limit, initial bounds included
+  bool cpu_time = false;                  ///< measure timeout_s, time_s and progress in process CPU time (std::clock), as SARSOP does; default wall clock
   stop_criteria stop{};                   ///< further limits (trials via iteration_limit); composes with the above
   real trial_improvement = 0.5;           ///< ε of a trial as a fraction of the current gap at b0
   real prune_growth = 1.5;                ///< prune Γ once it has grown by this factor since the last prune
@@ -69,6 +71,20 @@ struct sarsop {
 
 namespace detail {
 
+/// Seconds since construction, of wall-clock or process CPU time.
+class solver_clock {
+ public:
+  explicit solver_clock(bool cpu) : cpu_(cpu), start_cpu_(std::clock()) {}
+  [[nodiscard]] double seconds() const {
+    return cpu_ ? static_cast<double>(std::clock() - start_cpu_) / CLOCKS_PER_SEC : wall_.seconds();
+  }
+
+ private:
+  bool cpu_;
+  std::clock_t start_cpu_;
+  stopwatch wall_;
+};
+
 /// The solver state of one SARSOP run: belief tree, Γ, sawtooth bound.
 template <TabularPomdp M>
 class sarsop_engine {
@@ -77,7 +93,7 @@ class sarsop_engine {
       : opt_(opt), m_(m), updater_(m), gamma_(m.discount()), w_(m.num_states()), alpha_for_obs_(m.num_observations()) {}
 
   point_based_result run() {
-    stopwatch clock;
+    const solver_clock clock(opt_.cpu_time);
     const stop_criteria stop = opt_.stop | time_limit{opt_.timeout_s};
     require_discounted(m_, "SARSOP");
     gamma_ = m_.discount();
