@@ -12,7 +12,8 @@
 /// sweeps of V ← R_π + γ P_π V (each reads one row per state instead of |A|), or set to V_π exactly.
 /// V₀ defaults to min R / (1 − γ), which satisfies LV₀ ≥ V₀, so the iterates increase monotonically to V*
 /// (Puterman, Theorem 6.5.5). With exact evaluation, a policy that no longer changes gives W = V,
-/// a zero-width interval: V* up to rounding.
+/// a zero-width interval: V* up to rounding. When rounding keeps that interval wider than ε (ε below the
+/// precision of doubles at the model's scale), it stops there with status `iteration_limit` and the bound reached.
 ///
 /// For γ = 1 the solver delegates to `value_iteration`, whose undiscounted rule ends in exact policy
 /// iteration when every policy is proper, and reports no guarantee otherwise.
@@ -99,6 +100,11 @@ template <Mdp M>
     shift = 0.5 * c * (d_max + d_min);
     out.bound = half_width;
     if (half_width <= cfg.epsilon) status = solver_status::converged;
+    // Exact evaluation of an unchanged policy: W = V up to rounding, nothing more can be gained; the
+    // result carries the bound reached (below epsilon only if rounding allows it).
+    if (!status && cfg.exact_evaluation && out.iterations > 1 &&
+        std::equal(actions.begin(), actions.end(), pi.actions().begin()))
+      status = solver_status::iteration_limit;
     const double elapsed = clock.seconds();
     if (!status) status = stop.reached(out.iterations, elapsed, half_width);
     if (cfg.progress) {

@@ -26,7 +26,8 @@
 /// by the same induction. The solver uses these after Gauss–Seidel sweeps (never McQueen's two-sided form).
 /// Because the span d_max − d_min of Gauss–Seidel changes often shrinks long before max(d, 0) does, the
 /// solver also interleaves Jacobi sweeps (when that span predicts success, and on a sparse schedule), and stops on their two-sided
-/// McQueen bounds when they are narrow enough (a sound rule for any V).
+/// McQueen bounds when they are narrow enough (a sound rule for any V); when such a check is far narrower than
+/// the one-sided bound (a well-mixing model), it continues with Jacobi sweeps.
 ///
 /// The returned policy π is the greedy action of the last sweep. With L_π V = V' (Jacobi) the same
 /// argument for the fixed-policy operator L_π gives V_π ≥ V' + γ/(1−γ) d_min, the lower end of the
@@ -182,7 +183,7 @@ template <Mdp M>
   const std::size_t n = m.num_states();
   const bellman_operator<M> op(m, g);
   const stop_criteria stop = cfg.stop | iteration_limit{cfg.max_iterations};
-  const bool jacobi = cfg.order == sweep_order::jacobi;
+  bool jacobi = cfg.order == sweep_order::jacobi;
 
   mdp_solution out;
   std::vector<real> values = detail::initial_vector(m, cfg.initial_values);
@@ -201,6 +202,7 @@ template <Mdp M>
   real shift = 0.0;
   bool check = false;             // Gauss–Seidel: the next sweep is a Jacobi check sweep
   std::size_t next_check = 0, check_gap = 1;
+  real last_one_sided = std::numeric_limits<real>::infinity();
   while (!status) {
     detail::sweep_stats st;
     const bool two_sided = jacobi || check;
@@ -229,6 +231,10 @@ template <Mdp M>
       // when the span of the Gauss–Seidel changes suggests they hold, and on a schedule whose gaps grow
       // by half each time (sweeps 1, 2, 3, 5, 8, 12, …), so checks are a shrinking fraction of the sweeps.
       if (!jacobi) {
+        // On a well-mixing model the Jacobi check's two-sided bound beats the one-sided Gauss–Seidel
+        // bound by far: then Jacobi sweeps continue to the end.
+        if (check && half_width < 0.25 * last_one_sided) jacobi = true;
+        if (!check) last_one_sided = half_width;
         if (check) next_check = out.iterations + check_gap, check_gap += (check_gap + 1) / 2;
         check = !status && (0.5 * c * (st.d_max - st.d_min) <= cfg.epsilon || out.iterations >= next_check);
       }
