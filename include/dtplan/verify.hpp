@@ -8,3 +8,6 @@
 #include <dtplan/verify/pctl.hpp>
 #include <dtplan/verify/pctl_parser.hpp>
 #include <dtplan/verify/precompute.hpp>
+#include <dtplan/verify/constrained.hpp>
+#include <dtplan/verify/counterexample.hpp>
+#include <dtplan/verify/repair.hpp>
