@@ -6,6 +6,7 @@
 //   bench_task --benchmark_filter=scale         # the 10-million-state implicit solve (~1 min)
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_task.hpp>
+#include <dtplan/problems/icub_task.hpp>
 #include <dtplan/problems/static_ball.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 
@@ -64,6 +65,21 @@ void BM_generate_paper_task(benchmark::State& state) {
 }
 BENCHMARK(BM_generate_paper_task)->Args({0, 0})->Args({1, 0})->Args({3, 1})->Unit(benchmark::kMillisecond);
 
+/// Domain generation with the iCub Cartesian controller and the human arm (the controller's
+/// reachability table, one IK solve per cell, is built once outside the loop; the IK solve of every
+/// cell and move is inside, since the task tabulates its controller's outcomes).
+void BM_generate_icub_cartesian(benchmark::State& state) {
+  const auto p = dtplan::icub_paper_parameters(static_cast<double>(state.range(0)), true);
+  for (auto _ : state) {
+    const dtplan::mdp<dtplan::icub_paper_task> m(p);
+    const auto e = dtplan::materialise(m);
+    benchmark::DoNotOptimize(e);
+  }
+  state.SetLabel("sigma " + std::to_string(state.range(0)) + ", human arm, left arm, torso free");
+  state.counters["unreachable_cells"] = static_cast<double>(p.controller.unreachable_cells().size());
+}
+BENCHMARK(BM_generate_icub_cartesian)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
 /// The scale run: a 1 cm grid of 51 x 10 x 51 hand cells, a 200-sample ball line (0.25 cm per
 /// step) and the human arm: 51·10·51·2·200 = 10,404,000 states, solved by Gauss–Seidel value
 /// iteration on the implicit model (successors computed on the fly, nothing materialised).
@@ -78,9 +94,11 @@ void BM_scale_implicit_value_iteration(benchmark::State& state) {
   p.start_hand = {0.0, 0.66, 0.40};
   dtplan::mdp_solution r;
   std::size_t states = 0;
+  dtplan::state_index start = 0;
   for (auto _ : state) {
     const dtplan::mdp<dtplan::paper_task> m(p);
     states = m.num_states();
+    start = m.initial_state();
     r = dtplan::solve(dtplan::value_iteration{.epsilon = 1e-6, .order = dtplan::sweep_order::gauss_seidel}, m);
     benchmark::DoNotOptimize(r);
   }
@@ -88,7 +106,7 @@ void BM_scale_implicit_value_iteration(benchmark::State& state) {
   state.counters["sweeps"] = static_cast<double>(r.iterations);
   state.counters["converged"] = r.status == dtplan::solver_status::converged ? 1 : 0;
   state.counters["peak_rss_MiB"] = peak_rss_mib();
-  state.counters["V0"] = r.values.empty() ? 0.0 : r.values[0];
+  state.counters["V_start"] = r.values.empty() ? 0.0 : r.values[start];
 }
 BENCHMARK(BM_scale_implicit_value_iteration)->Iterations(1)->Unit(benchmark::kSecond);
 

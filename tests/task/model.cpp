@@ -324,3 +324,32 @@ TEST_CASE("static-ball POMDP: a Gaussian over the 7 nearest states, materialised
   CHECK(e.metadata().observation_names.size() == 404);
   for (state_index x = 0; x < 404; ++x) CHECK(e.observation(5, x).size() == p.observation(5, x).size());
 }
+
+#include <dtplan/problems/icub_task.hpp>
+
+TEST_CASE("the paper task with the iCub Cartesian controller: one slot changed, same counts, reachable, catches") {
+  static_assert(TaskConfig<icub_paper_task>);
+  const auto p = icub_paper_parameters(0.0, false);
+  // The reachability check: IK reaches the centre of every cell of the paper's box (left arm,
+  // torso free, within 1 mm).
+  CHECK(p.controller.unreachable_cells().empty());
+  const mdp<icub_paper_task> m(p);
+  CHECK(m.num_states() == 10584);
+  CHECK(m.num_actions() == 16);
+  CHECK(check_model(m).ok());
+  // The hand starts where the world-frame task starts it, and the task is the same task: the
+  // optimal policy catches in the 3 steps worked out for the ideal controller.
+  const point<3> start = m.state(m.initial_state()).hand;
+  const point<3> expected = world_to_root({0.01, 0.61, 0.36});
+  for (std::size_t i = 0; i < 3; ++i) CHECK(start[i] == doctest::Approx(expected[i]).epsilon(1e-9));
+  const auto r = solve(value_iteration{.epsilon = 1e-8}, m);
+  REQUIRE(r.status == solver_status::converged);
+  state_index s = m.initial_state();
+  int steps = 0;
+  while (!m.is_terminal(s) && steps < 20) {
+    s = m.transition(s, r.policy[s]).index(0);
+    ++steps;
+  }
+  CHECK(m.is_goal(s));
+  CHECK(steps == 3);
+}

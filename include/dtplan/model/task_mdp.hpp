@@ -42,7 +42,8 @@
 /// r(s, a, s′) taken in expectation: R(s, a) = Σ T(s′|s, a) r(s, a, s′).
 ///
 /// Complexity: construction O(|cells|·K) (per cell–sample flags and distances are computed
-/// once); `transition` and `reward` O(outcomes · noise offsets) without allocation.
+/// once) plus one controller call per cell and move (its outcomes are tabulated); `transition`
+/// and `reward` O(outcomes · noise offsets) without allocation and without calling the controller.
 #include <dtplan/concepts/controller.hpp>
 #include <dtplan/concepts/discretiser.hpp>
 #include <dtplan/concepts/reward.hpp>
@@ -233,7 +234,6 @@ class mdp {
   [[nodiscard]] state_index sample_transition(state_index s, action_index a, Rng& rng) const {
     const parts q = decode(s);
     if (terminal(q)) return s;
-    const auto& move = p_.moves[a % p_.moves.size()];
     const bool grasp = a >= p_.moves.size();
     if (grasp && !q.grasp && catchable(q.cell, q.sample)) return *index_of(q.cell, true, q.sample);
     std::uniform_real_distribution<real> u(0.0, 1.0);
@@ -241,18 +241,13 @@ class mdp {
     if constexpr (detail::deterministic_grid_controller<controller_type>) {
       cell = next_cell_[q.cell * p_.moves.size() + a % p_.moves.size()];
     } else {
-      const auto outcomes = p_.controller.apply(q.cell, move);
+      const std::size_t row = q.cell * p_.moves.size() + a % p_.moves.size();
       real x = u(rng), acc = 0.0;
-      bool chosen = false;
-      for (auto [c, pc] : outcomes) {
-        cell = c;
-        acc += pc;
-        if (x < acc) {
-          chosen = true;
-          break;
-        }
+      for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i) {
+        cell = outcome_cells_[i];  // rounding: the last outcome takes the remainder
+        acc += outcome_probabilities_[i];
+        if (x < acc) break;
       }
-      (void)chosen;  // rounding: the last outcome takes the remainder
     }
     const auto& ks = next_samples_[q.sample];
     real x = u(rng), acc = 0.0;
@@ -317,10 +312,12 @@ class mdp {
         f(successor(cell, g, k), pc * pk, parts{cell, g, k});
       }
     };
+    const std::size_t row = q.cell * p_.moves.size() + m;
     if constexpr (detail::deterministic_grid_controller<controller_type>) {
-      add_cell(next_cell_[q.cell * p_.moves.size() + m], 1.0);
+      add_cell(next_cell_[row], 1.0);
     } else {
-      for (auto [cell, pc] : p_.controller.apply(q.cell, p_.moves[m])) add_cell(cell, pc);
+      for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i)
+        add_cell(outcome_cells_[i], outcome_probabilities_[i]);
     }
   }
 
@@ -442,6 +439,28 @@ class mdp {
       for (std::size_t c = 0; c < cells_; ++c)
         for (std::size_t m = 0; m < p_.moves.size(); ++m)
           next_cell_[c * p_.moves.size() + m] = static_cast<std::uint32_t>(p_.controller.next(c, p_.moves[m]));
+    } else {
+      // Any other controller: its outcome distributions, asked once per cell and move (for the
+      // Cartesian controller one IK solve each), then read from a table by every sweep.
+      outcome_offsets_.assign(1, 0);
+      for (std::size_t c = 0; c < cells_; ++c)
+        for (std::size_t m = 0; m < p_.moves.size(); ++m) {
+          real total = 0.0;
+          for (auto [cell, pc] : p_.controller.apply(c, p_.moves[m])) {
+            if (cell >= cells_ || !(pc >= 0.0))
+              throw error({.message = "the controller returned an invalid outcome",
+                           .expected = "cells below " + std::to_string(cells_) + " with probabilities >= 0",
+                           .found = "cell " + std::to_string(cell) + " with probability " + std::to_string(pc)});
+            if (pc == 0.0) continue;
+            outcome_cells_.push_back(static_cast<std::uint32_t>(cell));
+            outcome_probabilities_.push_back(pc);
+            total += pc;
+          }
+          if (!(std::abs(total - 1.0) <= 1e-9))
+            throw error({.message = "the controller's outcome distribution does not sum to one",
+                         .expected = "1 within 1e-9", .found = std::to_string(total)});
+          outcome_offsets_.push_back(outcome_cells_.size());
+        }
     }
     initial_ = *index_of(p_.workspace.index(p_.start_hand), false, 0);
   }
@@ -456,6 +475,9 @@ class mdp {
   std::vector<std::uint32_t> grasp_on_pair_;
   std::vector<std::vector<std::pair<std::size_t, real>>> next_samples_;
   std::vector<std::uint32_t> next_cell_;  ///< deterministic controllers: cell · |moves| + move → next cell
+  std::vector<std::size_t> outcome_offsets_;  ///< other controllers: CSR of the outcomes per (cell, move)
+  std::vector<std::uint32_t> outcome_cells_;
+  std::vector<real> outcome_probabilities_;
 };
 
 }  // namespace dtplan
