@@ -436,3 +436,26 @@ TEST_CASE("malformed files in tests/data/bad fail with their exact messages") {
   }
   CHECK(checked >= 40);
 }
+
+TEST_CASE("the grid models: slip, walls, an absorbing goal and rewards on entering it") {
+  const sparse_mdp m = read_mdp(test::data_dir() / "grid.mdp");
+  const sparse_pomdp p = read_pomdp(test::data_dir() / "grid.pomdp");
+  REQUIRE(m.num_states() == 9);
+  REQUIRE(m.num_actions() == 4);
+  require_same(m, p.as_mdp());
+  // State c<row><col> has index 3·row + col; actions N S E W.
+  constexpr action_index N = 0, S = 1, E = 2;
+  CHECK(t_of(m, 0, N, 0) == 1.0);    // into the top wall
+  CHECK(t_of(m, 0, S, 3) == 0.8);    // c00 -> c10
+  CHECK(t_of(m, 0, S, 0) == doctest::Approx(0.2));
+  CHECK(t_of(m, 8, E, 8) == 1.0);    // the goal is absorbing
+  CHECK(m.initial_distribution().size() == 1);
+  CHECK(m.initial_state() == 0);
+  // R(c21, E) = 0.8·1 + 0.2·(−0.04): the reward depends on s′.
+  CHECK(m.reward(7, E) == doctest::Approx(0.8 - 0.2 * 0.04).epsilon(1e-15));
+  CHECK(m.reward(0, N) == doctest::Approx(-0.04).epsilon(1e-15));
+  CHECK(m.reward(8, S) == 0.0);
+  CHECK(p.num_observations() == 3);
+  CHECK(o_of(p, N, 5, 2) == 0.9);  // c12 is in column 2
+  CHECK(check_model(p).ok());
+}

@@ -442,10 +442,11 @@ class cassandra_parser {
       warn("no 'discount:' line; using discount 1 (undiscounted)");
     }
     transitions_.clear_at.assign(rows, 0);
-    if (has_obs_) observations_.clear_at.assign(std::size_t{num_actions_} * num_states_, 0);
-    const std::size_t guess = std::min<std::size_t>(text_.size() / 24, std::size_t{1} << 24);
-    transitions_.log.reserve(has_obs_ ? guess / 2 : guess);
-    if (has_obs_) observations_.log.reserve(guess / 2);
+    transitions_.row_line.assign(rows, 0);
+    if (has_obs_) {
+      observations_.clear_at.assign(std::size_t{num_actions_} * num_states_, 0);
+      observations_.row_line.assign(std::size_t{num_actions_} * num_states_, 0);
+    }
   }
 
   void parse_space(space sp) {
@@ -579,15 +580,15 @@ class cassandra_parser {
   }
 
   // ---------------------------------------------------------------- statements
-  struct entry {
+  struct entry {  // 16 bytes: the log is the reader's main memory cost beyond the model
     std::uint32_t row;
     std::uint32_t column;
-    std::uint32_t line;
     real value;
   };
   struct table_log {
     std::vector<entry> log;
-    std::vector<std::size_t> clear_at;  ///< per row: entries before this log position no longer count
+    std::vector<std::size_t> clear_at;    ///< per row: entries before this log position no longer count
+    std::vector<std::uint32_t> row_line;  ///< per row: the last line of a statement that set it (for errors)
   };
 
   void charge(std::size_t n, const token& at) {
@@ -630,7 +631,8 @@ class cassandra_parser {
   }
 
   void set_entry(table_log& t, std::uint32_t row, std::uint32_t column, real value, std::uint32_t line) {
-    t.log.push_back({row, column, line, value});
+    t.log.push_back({row, column, value});
+    t.row_line[row] = line;
   }
   void clear_row(table_log& t, std::uint32_t row) { t.clear_at[row] = t.log.size(); }
 
@@ -865,17 +867,18 @@ class cassandra_parser {
     std::vector<nnz_index> cursor(out.offsets.begin(), out.offsets.end() - 1);
     struct cell {
       std::uint32_t column;
-      std::uint32_t line;
       real value;
     };
     std::vector<cell> cells(out.offsets[rows]);
     for (std::size_t k = 0; k < t.log.size(); ++k) {
       const auto& e = t.log[k];
-      if (k >= t.clear_at[e.row]) cells[cursor[e.row]++] = {e.column, e.line, e.value};
+      if (k >= t.clear_at[e.row]) cells[cursor[e.row]++] = {e.column, e.value};
     }
     t.log.clear();
     t.log.shrink_to_fit();
-    out.row_line.assign(rows, 0);
+    t.clear_at.clear();
+    t.clear_at.shrink_to_fit();
+    out.row_line = std::move(t.row_line);
     out.columns.reserve(cells.size());
     out.values.reserve(cells.size());
     for (std::size_t r = 0; r < rows; ++r) {
@@ -891,16 +894,13 @@ class cassandra_parser {
         }
       // Stable: among assignments to one cell the latest stays last, and the latest holds.
       if (!sorted) std::stable_sort(first, last, [](const cell& x, const cell& y) { return x.column < y.column; });
-      std::uint32_t line = 0;
       for (auto it = first; it != last; ++it) {
-        line = std::max(line, it->line);
         if (it + 1 != last && (it + 1)->column == it->column) continue;
         if (it->value != 0.0) {
           out.columns.push_back(it->column);
           out.values.push_back(it->value);
         }
       }
-      out.row_line[r] = line;
     }
     out.offsets[rows] = out.columns.size();
     return out;
