@@ -1,0 +1,109 @@
+// dtplan info: what a model file holds.
+//
+//   dtplan info MODEL [--json]
+//
+// MODEL is a Cassandra .pomdp / .mdp file or a POMDPX file (chosen by extension and content, as
+// dtplan::read_model does). Prints the format, |S|, |A|, |O|, the discount, whether the file gave
+// rewards or costs, the non-zeros of T, O and R(s, a), the size of the start belief's support, and
+// the result of check_model. The reader's warnings (renormalised rows, missing discount) go to
+// stderr. Exit status: 0 when check_model finds nothing, 1 when it reports problems, 2 on bad input.
+// JSON keys: file, format, states, actions, observations (null for an MDP), discount, values
+// ("reward" or "cost"), transitions_nnz, observations_nnz, rewards_nnz, start_support,
+// check ({ok, problems}), warnings.
+#include "command.hpp"
+
+#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/detail_text.hpp>
+#include <dtplan/io/pomdpx.hpp>
+#include <dtplan/model/check_model.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace {
+
+using namespace dtplan;
+
+struct info_request {
+  std::string model;
+  bool json = false;
+};
+
+int run(const info_request& req) {
+  const std::filesystem::path path = req.model;
+  std::vector<std::string> warnings;
+  cassandra_options options;
+  options.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+  const std::string text = io_detail::read_whole_file(path);
+  const auto first = text.find_first_not_of(" \t\r\n");
+  std::variant<sparse_mdp, sparse_pomdp> model;
+  std::string format;
+  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string::npos && text[first] == '<')) {
+    model = parse_pomdpx(text, path.string(), options);
+    format = "pomdpx";
+  } else {
+    model = parse_cassandra(text, path.string(), options).model;
+    format = model.index() == 1 ? "cassandra-pomdp" : "cassandra-mdp";
+  }
+  for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+
+  const sparse_mdp& mdp = model.index() == 1 ? std::get<sparse_pomdp>(model).as_mdp() : std::get<sparse_mdp>(model);
+  const sparse_pomdp* pomdp = model.index() == 1 ? &std::get<sparse_pomdp>(model) : nullptr;
+  std::size_t rewards_nnz = 0;
+  for (real r : mdp.rewards()) rewards_nnz += r != 0.0;
+  const model_report report = pomdp ? check_model(*pomdp) : check_model(mdp);
+  const bool costs = mdp.metadata().rewards_were_costs;
+
+  if (req.json) {
+    nlohmann::json j;
+    j["file"] = path.string();
+    j["format"] = format;
+    j["states"] = mdp.num_states();
+    j["actions"] = mdp.num_actions();
+    j["observations"] = pomdp ? nlohmann::json(pomdp->num_observations()) : nlohmann::json(nullptr);
+    j["discount"] = mdp.discount();
+    j["values"] = costs ? "cost" : "reward";
+    j["transitions_nnz"] = mdp.num_transitions();
+    j["observations_nnz"] = pomdp ? nlohmann::json(pomdp->num_observation_entries()) : nlohmann::json(nullptr);
+    j["rewards_nnz"] = rewards_nnz;
+    j["start_support"] = mdp.initial_distribution().size();
+    nlohmann::json problems = nlohmann::json::array();
+    for (const auto& p : report.problems) problems.push_back(p.to_string());
+    j["check"] = {{"ok", report.ok()}, {"num_problems", report.num_problems}, {"problems", problems}};
+    j["warnings"] = warnings;
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << "file:          " << path.string() << '\n'
+              << "format:        " << format << '\n'
+              << "states:        " << mdp.num_states() << '\n'
+              << "actions:       " << mdp.num_actions() << '\n'
+              << "observations:  " << (pomdp ? std::to_string(pomdp->num_observations()) : "- (MDP)") << '\n'
+              << "discount:      " << io_detail::format_real(mdp.discount()) << '\n'
+              << "values:        " << (costs ? "cost (negated into rewards)" : "reward") << '\n'
+              << "T non-zeros:   " << mdp.num_transitions() << '\n'
+              << "O non-zeros:   " << (pomdp ? std::to_string(pomdp->num_observation_entries()) : "-") << '\n'
+              << "R(s,a) != 0:   " << rewards_nnz << " of " << mdp.rewards().size() << '\n'
+              << "start support: " << mdp.initial_distribution().size() << '\n'
+              << "check_model:   " << (report.ok() ? "ok" : std::to_string(report.num_problems) + " problem(s)") << '\n';
+    if (!report.ok()) std::cout << report.to_string();
+  }
+  return report.ok() ? cli::ok : cli::property_violated;
+}
+
+const bool registered = dtplan::cli::register_command(
+    {.name = "info", .order = 10, .setup = [](CLI::App& app) {
+       auto req = std::make_shared<info_request>();
+       CLI::App* cmd = app.add_subcommand("info", "Describe a model file (.pomdp, .mdp, .pomdpx)");
+       cmd->add_option("MODEL", req->model, "the model file")->required();
+       cmd->add_flag("--json", req->json, "print a JSON object");
+       cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
+     }});
+
+}  // namespace
