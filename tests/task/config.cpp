@@ -158,3 +158,13 @@ TEST_CASE("schema violations name the JSON pointer, what was expected and what w
   contains(error_of("[1, 2]"), {"at /", "an object"});
   CHECK(error_of(R"({"noise": {"sigma": 2}, "human": {"enabled": true}})").empty());
 }
+
+TEST_CASE("a Cartesian-controller configuration builds the iCub task in the root frame") {
+  task_config c = read_task_config(config_dir() / "fig6_arm_s1.json");
+  c.controller.type = "cartesian";
+  const sparse_mdp from_json = with_task_mdp(c, [](const auto& m) { return materialise(m); });
+  CHECK(from_json.num_states() == 10584);
+  const sparse_mdp composed = materialise(mdp<icub_paper_task>(icub_paper_parameters(1.0, true)));
+  same_tables(from_json, composed);
+  CHECK(parse_task_config(R"({"controller": {"type": "cartesian", "arm": "right", "version": "2.5"}})").controller.arm == "right");
+}

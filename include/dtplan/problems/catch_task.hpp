@@ -7,13 +7,16 @@
 /// trajectory type (`configured_trajectory`, a variant of the three), the norm of the
 /// distance cost and MDP or POMDP. `with_task(config, f)` builds the matching
 /// `mdp<configured_task<Norm, Controller>>` (or `pomdp<...>`) and calls f with it, so one
-/// generic lambda serves every configuration.
+/// generic lambda serves every configuration. With `"controller": {"type": "cartesian"}` the
+/// task is built in the iCub root frame (`config_in_root_frame`) with the Cartesian controller of
+/// the configured arm (torso free, the simulator's home posture); f must then accept those types too.
 #include <dtplan/controller/ideal_controller.hpp>
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/task_mdp.hpp>
 #include <dtplan/model/task_pomdp.hpp>
 #include <dtplan/problems/forearm_cylinder.hpp>
+#include <dtplan/problems/icub_task.hpp>
 #include <dtplan/problems/paper_task.hpp>
 #include <dtplan/reward.hpp>
 #include <dtplan/trajectory.hpp>
@@ -139,7 +142,8 @@ inline std::string text_of(const point<3>& p) {
 /// The parameters of `mdp<configured_task<Norm, Controller>>` for a configuration and controller.
 template <class Norm, class Controller>
 [[nodiscard]] typename mdp<configured_task<Norm, Controller>>::parameters configured_parameters(
-    const task_config& c, const uniform_grid<3>& ws, Controller controller) {
+    const task_config& c, const uniform_grid<3>& ws, Controller controller, const point<3>& up = {0.0, 1.0, 0.0},
+    const point<3>& along = {1.0, 0.0, 0.0}) {
   typename mdp<configured_task<Norm, Controller>>::parameters p{
       .workspace = ws,
       .trajectory = configured_trajectory_of(c),
@@ -155,10 +159,13 @@ template <class Norm, class Controller>
       .start_hand = c.start_hand,
       .discount = c.discount,
   };
+  p.catching.up = up;
+  p.human.up = up;
+  p.human.along = along;
   if (c.trajectory.type == "line") {
     const auto& d = c.trajectory.direction;
     p.human.along = d;  // the forearm's plane contains the line of motion
-    if (std::abs(d[1]) > 1e-9)
+    if (std::abs(d[0] * up[0] + d[1] * up[1] + d[2] * up[2]) > 1e-9)
       detail::config_error(c, "/trajectory/direction", "the human arm's plane needs a horizontal line of motion",
                            "a direction with y = 0", detail::text_of(d));
   }
@@ -172,12 +179,44 @@ template <class Norm, class Controller>
   return p;
 }
 
+/// The configuration with every position and direction moved from the simulator's world frame
+/// to the iCub root frame (facts icub.md §2.3; the transform permutes the axes with signs, so a
+/// world box stays a box with the same steps). What the Cartesian controller works in.
+[[nodiscard]] inline task_config config_in_root_frame(const task_config& c) {
+  task_config r = c;
+  const auto rotate = [](const point<3>& v) { return point<3>{-v[2], -v[0], v[1]}; };
+  const point<3> a = world_to_root(c.workspace.min), b = world_to_root(c.workspace.max);
+  const point<3> step = rotate(c.workspace.step);
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.workspace.min[i] = std::min(a[i], b[i]);
+    r.workspace.max[i] = std::max(a[i], b[i]);
+    r.workspace.step[i] = std::abs(step[i]);
+  }
+  // Moves are in grid steps: a world move (dx, dy, dz) is the root move (-dz, -dx, dy).
+  const point<3> amin = rotate(c.action.min), amax = rotate(c.action.max), astep = rotate(c.action.step);
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.action.min[i] = std::min(amin[i], amax[i]);
+    r.action.max[i] = std::max(amin[i], amax[i]);
+    r.action.step[i] = std::abs(astep[i]);
+  }
+  r.trajectory.start = world_to_root(c.trajectory.start);
+  r.trajectory.direction = rotate(c.trajectory.direction);
+  r.trajectory.centre = world_to_root(c.trajectory.centre);
+  r.trajectory.u = rotate(c.trajectory.u);
+  r.trajectory.v = rotate(c.trajectory.v);
+  for (auto& q : r.trajectory.points) q = world_to_root(q);
+  r.start_hand = world_to_root(c.start_hand);
+  return r;
+}
+
 namespace detail {
 
 template <bool MdpOnly, class Norm, class Controller, class F>
 decltype(auto) with_composed_task(const task_config& c, const uniform_grid<3>& ws, Controller controller, F&& f) {
   using task = configured_task<Norm, Controller>;
-  auto p = configured_parameters<Norm>(c, ws, std::move(controller));
+  const bool root = c.controller.type == "cartesian";
+  auto p = configured_parameters<Norm>(c, ws, std::move(controller), root ? point<3>{0.0, 0.0, 1.0} : point<3>{0.0, 1.0, 0.0},
+                                       root ? point<3>{0.0, -1.0, 0.0} : point<3>{1.0, 0.0, 0.0});
   try {
     if constexpr (!MdpOnly) {
       if (c.model == "pomdp")
@@ -201,11 +240,18 @@ decltype(auto) with_norm(const task_config& c, const uniform_grid<3>& ws, Contro
 
 template <bool MdpOnly, class F>
 decltype(auto) with_configured(const task_config& c, F&& f) {
-  const uniform_grid<3> ws = configured_workspace(c);
-  if (c.controller.type == "cartesian")
-    config_error(c, "/controller/type", "the Cartesian iCub controller is not available in this build", "\"ideal\"",
-                 "\"cartesian\"");
   const edge_rule edge = c.controller.edge == "clamp" ? edge_rule::clamp : edge_rule::stay;
+  if (c.controller.type == "cartesian") {
+    // The iCub arm works in its root frame: so does the whole task.
+    const task_config r = config_in_root_frame(c);
+    const uniform_grid<3> ws = configured_workspace(r);
+    icub_arm_options arm{.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
+                         .version = parse_icub_version(c.controller.version), .free_torso = true};
+    cartesian_controller<icub_arm> controller(make_icub_arm(arm), ws, icub_home_posture(),
+                                              cartesian_controller_options{.edge = edge});
+    return with_norm<MdpOnly>(r, ws, std::move(controller), std::forward<F>(f));
+  }
+  const uniform_grid<3> ws = configured_workspace(c);
   return with_norm<MdpOnly>(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
 }
 
