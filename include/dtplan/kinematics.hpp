@@ -7,3 +7,4 @@
 #include <dtplan/kinematics/icub_frames.hpp>
 #include <dtplan/kinematics/inverse_kinematics.hpp>
 #include <dtplan/kinematics/jacobian.hpp>
+#include <dtplan/kinematics/joint_constraints.hpp>

@@ -52,7 +52,7 @@ TEST_CASE("ideal_controller: the edge rule") {
 
 TEST_CASE("ideal_controller: a state outside the workspace is an error") {
   const ideal_controller c(small_workspace());
-  CHECK_THROWS_WITH_AS(c.apply(60, {0, 0, 0}), doctest::Contains("not a workspace cell"), error);
+  CHECK_THROWS_WITH_AS((void)c.apply(60, {0, 0, 0}), doctest::Contains("not a workspace cell"), error);
 }
 
 // ---------------------------------------------------------------------------

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace dtplan;
 
@@ -184,4 +186,48 @@ TEST_CASE("inverse_kinematics: the keep-the-elbow-low task lowers the elbow") {
   const real z_plain = forward_kinematics(c, plain.q).frame[7].translation().z();
   const real z_low = forward_kinematics(c, low.q).frame[7].translation().z();
   CHECK(z_low < z_plain);
+}
+
+TEST_CASE("icub_arm_constraints: the solver's shoulder and elbow rows") {
+  const auto c = icub_arm_constraints(1.0);
+  CHECK(c.size() == 7);
+  CHECK(icub_arm_constraints(3.0).size() == 4);  // no tendon rows from v3
+  // The iCub_SIM home posture has shoulder roll 20° and yaw 0°: the torso-clearance row
+  // needs roll − m_s·yaw ≥ 28° + 37°·m_s ≈ 26.42°, so it is violated by ≈ 6.42°.
+  const Eigen::VectorXd home = degrees({0, 0, 0, -25, 20, 0, 50, 0, 0, 0});
+  CHECK(c.violation(home) == doctest::Approx((28.0 - 5.0 * 37.0 / 117.0 - 20.0) * deg));
+  REQUIRE(c.violated(home).size() == 1);
+  CHECK(c.violated(home)[0] == "upper arm clear of the torso");
+  // demoRedBall's home (roll 30°) satisfies every row.
+  CHECK(c.satisfied(Eigen::VectorXd(degrees({0, 0, 0, -30, 30, 0, 45, 0, 0, 0}))));
+  // Abduction beyond 100° is not allowed. At full elbow flexion (106°) the elbow rows
+  // |q_ps| ≤ 302.5° − 2.5·q_el leave prosup only ±37.5°.
+  CHECK_FALSE(c.satisfied(Eigen::VectorXd(degrees({0, 0, 0, -30, 110, 0, 45, 0, 0, 0}))));
+  CHECK(c.satisfied(Eigen::VectorXd(degrees({0, 0, 0, -30, 30, 0, 106, 37, 0, 0}))));
+  CHECK(c.violated(Eigen::VectorXd(degrees({0, 0, 0, -30, 30, 0, 106, 38, 0, 0}))) ==
+        std::vector<std::string>{"forearm clear of the upper arm (1)"});
+  CHECK(c.violated(Eigen::VectorXd(degrees({0, 0, 0, -30, 30, 0, 106, -38, 0, 0}))) ==
+        std::vector<std::string>{"forearm clear of the upper arm (2)"});
+  CHECK_THROWS_AS((void)c.violation(Eigen::VectorXd::Zero(3)), error);
+}
+
+TEST_CASE("inverse_kinematics: with the solver's constraints, feasible starts give feasible solutions") {
+  const auto arm = make_icub_arm();
+  const auto cons = icub_arm_constraints(1.0);
+  const auto start = degrees({0, 0, 0, -30, 30, 0, 45, 0, 0, 0});
+  REQUIRE(cons.satisfied(Eigen::VectorXd(start)));
+  std::mt19937_64 rng(21);
+  int converged = 0, tried = 0;
+  while (tried < 100) {
+    const auto q = random_in_limits(arm, rng);
+    if (!cons.satisfied(Eigen::VectorXd(q))) continue;
+    ++tried;
+    const Eigen::Vector3d target = end_effector_pose(arm, q).translation();
+    const auto r = inverse_kinematics(arm, target, start, {.constraints = &cons});
+    CHECK(cons.satisfied(Eigen::VectorXd(r.q), 1e-9));
+    CHECK(arm.within_limits(r.q));
+    converged += r.converged();
+  }
+  MESSAGE(converged << " of 100 constrained solves converged from one start");
+  CHECK(converged > 60);
 }

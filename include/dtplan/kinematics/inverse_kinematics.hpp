@@ -17,6 +17,10 @@
 /// pushes outward are frozen for the step (their Jacobian columns dropped), and the
 /// new joint vector is clamped to the limits, so no returned vector violates them.
 ///
+/// Optional linear joint constraints (e.g. `icub_arm_constraints()`): a step that would
+/// increase their violation is halved until it does not (at most 12 times), then
+/// rejected, so from a feasible start every iterate stays feasible.
+///
 /// Optional secondary task (iKin's arm solver): keep the elbow low, i.e. descend the
 /// height of frame `elbow_frame` in the null space of the position task.
 #include <dtplan/core/solver_status.hpp>
@@ -24,6 +28,7 @@
 #include <dtplan/kinematics/dh_chain.hpp>
 #include <dtplan/kinematics/forward_kinematics.hpp>
 #include <dtplan/kinematics/jacobian.hpp>
+#include <dtplan/kinematics/joint_constraints.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Dense>
@@ -77,6 +82,7 @@ struct ik_options {
   std::size_t elbow_frame = 7;  ///< frame whose height the secondary task lowers (iCub arm: after the elbow link)
   std::size_t restarts = 0;     ///< extra attempts from random in-limit joint vectors when an attempt fails
   std::uint64_t seed = 1;       ///< seeds those random starts (deterministic)
+  const linear_joint_constraints* constraints = nullptr;  ///< not owned; must outlive the call
 };
 
 /// The result of `inverse_kinematics`: the best joint vector found and where it puts the end effector.
@@ -144,7 +150,20 @@ ik_result<N> ik_attempt(const dh_chain<N>& chain, const Eigen::Vector3d& target,
       }
       const real big = dq.cwiseAbs().maxCoeff();
       if (big > o.max_step) dq *= o.max_step / big;
-      const jv q_new = chain.clamp(q + dq);
+      jv q_new = chain.clamp(q + dq);
+      bool constrained = false;
+      if (o.constraints) {
+        const real before = o.constraints->violation(q);
+        int halvings = 0;
+        while (o.constraints->violation(q_new) > before + 1e-15 && halvings++ < 12) {
+          dq *= 0.5;
+          q_new = chain.clamp(q + dq);
+        }
+        if (halvings > 12) {  // no admissible step along dq: a rejected step, and more damping turns dq
+          q_new = q;
+          constrained = true;
+        }
+      }
       auto frames_new = forward_kinematics(chain, q_new);
       const Eigen::Vector3d e_new = target - frames_new.end_effector.translation();
       const real err_new = e_new.norm();
@@ -157,7 +176,7 @@ ik_result<N> ik_attempt(const dh_chain<N>& chain, const Eigen::Vector3d& target,
         mu = std::max(mu * o.mu_decrease, o.mu_min);
       } else {
         mu *= o.mu_increase;
-        if (mu > o.mu_max || (q_new - q).cwiseAbs().maxCoeff() < 1e-14) break;
+        if (mu > o.mu_max || (!constrained && (q_new - q).cwiseAbs().maxCoeff() < 1e-14)) break;
       }
     }
     if (!accepted) {
