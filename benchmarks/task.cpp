@@ -65,9 +65,9 @@ void BM_generate_paper_task(benchmark::State& state) {
 }
 BENCHMARK(BM_generate_paper_task)->Args({0, 0})->Args({1, 0})->Args({3, 1})->Unit(benchmark::kMillisecond);
 
-/// Domain generation with the iCub Cartesian controller and the human arm (the controller's
-/// reachability table, one IK solve per cell, is built once outside the loop; the IK solve of every
-/// cell and move is inside, since the task tabulates its controller's outcomes).
+/// Domain generation with the iCub Cartesian controller and the human arm. The controller is
+/// built once outside the loop (its reachability table: one IK solve per cell; and its tabulated
+/// moves: one IK solve per cell and move); BM_icub_controller_tables times that part.
 void BM_generate_icub_cartesian(benchmark::State& state) {
   const auto p = dtplan::icub_paper_parameters(static_cast<double>(state.range(0)), true);
   for (auto _ : state) {
@@ -79,6 +79,15 @@ void BM_generate_icub_cartesian(benchmark::State& state) {
   state.counters["unreachable_cells"] = static_cast<double>(p.controller.unreachable_cells().size());
 }
 BENCHMARK(BM_generate_icub_cartesian)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+/// The controller's IK tables for the paper's box: 588 cells, 8 moves each.
+void BM_icub_controller_tables(benchmark::State& state) {
+  for (auto _ : state) {
+    auto p = dtplan::icub_paper_parameters(0.0, true);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_icub_controller_tables)->Unit(benchmark::kMillisecond);
 
 /// The scale run: a 1 cm grid of 51 x 10 x 51 hand cells, a 200-sample ball line (0.25 cm per
 /// step) and the human arm: 51·10·51·2·200 = 10,404,000 states, solved by Gauss–Seidel value

@@ -249,6 +249,7 @@ decltype(auto) with_configured(const task_config& c, F&& f) {
                          .version = parse_icub_version(c.controller.version), .free_torso = true};
     cartesian_controller<icub_arm> controller(make_icub_arm(arm), ws, icub_home_posture(),
                                               cartesian_controller_options{.edge = edge});
+    controller.tabulate(configured_moves(r));
     return with_norm<MdpOnly>(r, ws, std::move(controller), std::forward<F>(f));
   }
   const uniform_grid<3> ws = configured_workspace(c);

@@ -68,6 +68,8 @@ struct icub_paper_task : paper_task {
       .start_hand = world_to_root(world.start_hand),
       .discount = world.discount,
   };
+  // One IK solve per cell and move now, so that building the task only looks the moves up.
+  p.controller.tabulate(p.moves);
   p.human.along = {0.0, -1.0, 0.0};  // world +x
   p.human.up = {0.0, 0.0, 1.0};      // world +y
   p.catching.up = {0.0, 0.0, 1.0};
