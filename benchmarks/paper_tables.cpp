@@ -1,0 +1,299 @@
+// paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub] [--pomdp-timeout S]
+//
+// The paper's Figure 6 and Figure 7 reproduced: every Figure 6 row (examples/icub_catch/
+// configs/fig6_*.json) generated, planned and simulated, printed beside the paper's figures
+// with the speed-up as a ratio (paper time / dtplan time, both wall-clock; the paper's on its
+// 2017 machine with APPL); Figure 7: P(reaching an unsafe state) for each σ of the arm rows,
+// for the policy planned at σ and for policies planned at one σ and checked at another, the
+// bounded probabilities P(F<=k unsafe) (Figure 7a's curves), and the induced DTMC's states,
+// transitions and build time beside Figure 7b. Writes DIR/paper_tables.json and
+// DIR/fig7a.csv (k, log10 k, sigma, p) for scripts/plot_safety.py. Not a Google Benchmark:
+// one run, wall-clock seconds.
+#include <dtplan/io/task_config.hpp>
+#include <dtplan/model/materialise.hpp>
+#include <dtplan/problems/catch_task.hpp>
+#include <dtplan/sim.hpp>
+#include <dtplan/solver/sarsop.hpp>
+#include <dtplan/solver/value_iteration.hpp>
+#include <dtplan/verify/check.hpp>
+#include <dtplan/verify/induced_dtmc.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace dtplan;
+namespace fs = std::filesystem;
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+struct paper_row {
+  const char* file;
+  const char* label;
+  double domain_s, policy_s;
+  const char* steps;  // "7", "fail", "-"
+};
+
+// Figure 6 of the paper.
+const paper_row paper_rows[] = {
+    {"fig6_free_nonoise", "Collision free: moving ball, no noise", 0.19, 6.92, "7"},
+    {"fig6_free_s1", "Collision free: moving ball, sigma_1", 1.71, 538.48, "9"},
+    {"fig6_free_s2", "Collision free: moving ball, sigma_2", 1.88, 537.65, "11"},
+    {"fig6_free_s3", "Collision free: moving ball, sigma_3", 1.65, 537.73, "19"},
+    {"fig6_arm_s1", "Collision: moving ball, sigma_1", 1.76, 540.96, "8"},
+    {"fig6_arm_s2", "Collision: moving ball, sigma_2", 1.76, 545.52, "11"},
+    {"fig6_arm_s3", "Collision: moving ball, sigma_3", 1.76, 538.39, "fail"},
+    {"fig6_pomdp_static", "POMDP static ball: 404 states, 404 observations", 3.19, 84639.0, "-"},
+};
+
+// Figure 7b of the paper: DTMC states, transitions, PRISM model generation time (s).
+const double paper_dtmc_build_s[] = {2294.061, 2351.027, 2918.313};
+const double paper_unsafe_level[] = {0.36, 0.48, 0.51};  // Figure 7a's plateaus, read off the plot
+
+struct arm_model {
+  sparse_mdp m;
+  deterministic_policy pi;
+  state_set unsafe, goal;
+  double sigma = 0.0;
+};
+
+struct measured {
+  std::size_t states = 0, actions = 0, observations = 0;
+  double domain_s = 0.0, policy_s = 0.0;
+  simulation_result sim;
+  simulation_options sim_options;
+  bool simulated = false;
+  std::string solver_status;
+  double lower = NAN, upper = NAN;
+};
+
+real metres_per_sample(const task_config& c) { return c.trajectory.type == "line" ? std::abs(c.trajectory.velocity) : 0.02; }
+
+std::string machine() {
+  std::string cpu = "unknown CPU";
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  return std::string(date) + ", " + cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path dir = "examples/icub_catch/configs", out = "out";
+  std::size_t episodes = 1000, steps = 30;
+  std::string agent = "grid";
+  double pomdp_timeout = 60.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "paper_tables: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--out") out = value();
+    else if (a == "--episodes") episodes = std::stoul(value());
+    else if (a == "--agent") agent = value();
+    else if (a == "--pomdp-timeout") pomdp_timeout = std::stod(value());
+    else if (a == "--help" || a == "-h") {
+      std::printf("paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub] [--pomdp-timeout S]\n");
+      return 0;
+    } else dir = a;
+  }
+  if (agent != "grid" && agent != "icub") {
+    std::fprintf(stderr, "paper_tables: --agent is grid or icub\n");
+    return 2;
+  }
+  fs::create_directories(out);
+  try {
+    std::map<std::string, measured> results;
+    std::vector<arm_model> arms;
+    for (const paper_row& row : paper_rows) {
+      const fs::path file = dir / (std::string(row.file) + ".json");
+      if (!fs::exists(file)) {
+        std::fprintf(stderr, "paper_tables: %s not found (give the configuration directory as the first argument)\n",
+                     file.string().c_str());
+        return 2;
+      }
+      std::fprintf(stderr, "[paper_tables] %s\n", row.file);
+      const task_config c = read_task_config(file);
+      measured& r = results[row.file];
+      with_task(c, [&](const auto& task) {
+        using task_type = std::decay_t<decltype(task)>;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto tables = materialise(task);
+        r.domain_s = since(t0);
+        r.states = tables.num_states();
+        r.actions = tables.num_actions();
+        if constexpr (Pomdp<task_type>) {
+          r.observations = tables.num_observations();
+          const point_based_result s = solve(sarsop{.precision = 1e-3, .timeout_s = pomdp_timeout}, tables);
+          r.policy_s = s.time_s;
+          r.solver_status = std::string(to_string(s.status));
+          r.lower = s.lower;
+          r.upper = s.upper;
+        } else {
+          const mdp_solution s = solve(value_iteration{.epsilon = 1e-6}, tables);
+          r.policy_s = s.time_s;
+          r.solver_status = std::string(to_string(s.status));
+          simulation_options o;
+          o.episodes = episodes;
+          o.seed = 1;
+          o.sigma = c.noise.sigma * metres_per_sample(c);
+          r.sim_options = o;
+          if (agent == "icub") {
+            const icub_agent a(make_icub_arm({.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
+                                              .version = parse_icub_version(c.controller.version)}));
+            r.sim = simulate(task, a, s.policy, o);
+          } else {
+            r.sim = simulate(task, grid_agent{}, s.policy, o);
+          }
+          r.simulated = true;
+          if (c.human.enabled) {
+            arm_model am{.m = {}, .pi = s.policy, .unsafe = state_set(tables.num_states()),
+                         .goal = state_set(tables.num_states()), .sigma = c.noise.sigma};
+            for (state_index x = 0; x < tables.num_states(); ++x) {
+              if (task.is_unsafe(x)) am.unsafe.insert(x);
+              if (task.is_goal(x)) am.goal.insert(x);
+            }
+            am.m = std::move(tables);
+            arms.push_back(std::move(am));
+          }
+        }
+      });
+    }
+
+    // ---- Figure 6
+    std::printf("\nFigure 6 (paper beside dtplan; %s; simulated steps over %zu episodes, %s agent)\n", machine().c_str(),
+                episodes, agent.c_str());
+    std::printf("%-48s %7s %4s | %8s %8s %7s | %9s %9s %8s | %5s %9s %7s %6s %6s\n", "row", "states", "acts",
+                "gen(p)", "gen", "ratio", "plan(p)", "plan", "ratio", "steps", "dtplan", "median", "catch", "coll");
+    nlohmann::json j6 = nlohmann::json::array();
+    for (const paper_row& row : paper_rows) {
+      const measured& r = results[row.file];
+      char steps[64] = "-", median[32] = "-", catch_rate[32] = "-", coll[32] = "-";
+      if (r.simulated) {
+        const auto& s = r.sim.steps_to_catch;
+        if (s.count) std::snprintf(steps, sizeof steps, "%.2f", s.mean);
+        else std::snprintf(steps, sizeof steps, "fail");
+        if (s.count) std::snprintf(median, sizeof median, "%.0f", s.median);
+        std::snprintf(catch_rate, sizeof catch_rate, "%.3f", r.sim.catch_rate);
+        std::snprintf(coll, sizeof coll, "%.3f", r.sim.collision_rate);
+      }
+      std::printf("%-48s %7zu %4zu | %7.2fs %7.4fs %6.0fx | %8.2fs %8.4fs %7.0fx | %5s %9s %7s %6s %6s\n", row.label,
+                  r.states, r.actions, row.domain_s, r.domain_s, row.domain_s / r.domain_s, row.policy_s, r.policy_s,
+                  row.policy_s / r.policy_s, row.steps, steps, median, catch_rate, coll);
+      nlohmann::json e{{"row", row.file},          {"label", row.label},
+                       {"states", r.states},       {"actions", r.actions},
+                       {"observations", r.observations},
+                       {"paper_domain_time_s", row.domain_s}, {"domain_time_s", r.domain_s},
+                       {"domain_speedup", row.domain_s / r.domain_s},
+                       {"paper_policy_time_s", row.policy_s}, {"policy_time_s", r.policy_s},
+                       {"policy_speedup", row.policy_s / r.policy_s},
+                       {"solver_status", r.solver_status},
+                       {"paper_steps", row.steps}};
+      if (r.simulated) {
+        const auto& s = r.sim.steps_to_catch;
+        e["sigma_m"] = r.sim_options.sigma;
+        e["catch_rate"] = r.sim.catch_rate;
+        e["collision_rate"] = r.sim.collision_rate;
+        e["steps_to_catch_mean"] = s.count ? nlohmann::json(s.mean) : nlohmann::json(nullptr);
+        e["steps_to_catch_median"] = s.count ? nlohmann::json(s.median) : nlohmann::json(nullptr);
+        e["steps_to_catch_mean_95"] = s.count ? nlohmann::json({s.mean_interval.lower, s.mean_interval.upper}) : nlohmann::json(nullptr);
+      } else {
+        e["pomdp_bounds"] = {r.lower, r.upper};
+      }
+      j6.push_back(e);
+    }
+    const measured& pomdp = results["fig6_pomdp_static"];
+    std::printf("POMDP: %s, bounds at b0 [%.6g, %.6g]\n", pomdp.solver_status.c_str(), pomdp.lower, pomdp.upper);
+
+    // ---- Figure 7
+    std::printf("\nFigure 7: P(reaching an unsafe state), policy planned at sigma (rows) checked at sigma' (columns), "
+                "with the human arm\n%-22s", "planned \\ checked");
+    for (const auto& a : arms) std::printf(" %10s", ("sigma=" + std::to_string(static_cast<int>(a.sigma))).c_str());
+    std::printf(" %12s\n", "paper (7a)");
+    nlohmann::json cross = nlohmann::json::array();
+    std::vector<real> own(arms.size(), NAN);
+    for (std::size_t i = 0; i < arms.size(); ++i) {
+      std::printf("%-22s", ("sigma=" + std::to_string(static_cast<int>(arms[i].sigma))).c_str());
+      for (std::size_t k = 0; k < arms.size(); ++k) {
+        auto chain = induce(arms[k].m, arms[i].pi);
+        chain.add_label("unsafe", arms[k].unsafe);
+        const real p = check(chain, "P=? [ F \"unsafe\" ]").value;
+        if (i == k) own[i] = p;
+        std::printf(" %10.4f", p);
+        cross.push_back({{"planned_sigma", arms[i].sigma}, {"checked_sigma", arms[k].sigma}, {"p_unsafe", p}});
+      }
+      std::printf(" %12.2f\n", i < 3 ? paper_unsafe_level[i] : NAN);
+    }
+    std::printf("\nFigure 7b: the induced DTMC (states reachable from the start)\n%5s %5s %8s %11s %14s %14s %9s\n",
+                "mean", "sigma", "states", "transitions", "build (paper)", "build+check", "ratio");
+    nlohmann::json j7b = nlohmann::json::array();
+    std::ofstream curve(out / "fig7a.csv");
+    curve << "k,log10_k,sigma,p_unsafe\n";
+    for (std::size_t i = 0; i < arms.size(); ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto chain = induce(arms[i].m, arms[i].pi);
+      chain.add_label("unsafe", arms[i].unsafe);
+      std::vector<bool> seen(chain.num_states(), false);
+      std::vector<state_index> stack{arms[i].m.initial_state()};
+      seen[stack[0]] = true;
+      std::size_t states = 0, transitions = 0;
+      while (!stack.empty()) {
+        const state_index s = stack.back();
+        stack.pop_back();
+        ++states;
+        for_each_successor(chain, s, [&](state_index t, real) {
+          ++transitions;
+          if (!seen[t]) seen[t] = true, stack.push_back(t);
+        });
+      }
+      const real p = check(chain, "P=? [ F \"unsafe\" ]").value;
+      const double build_s = since(t0);
+      (void)p;
+      const double paper = i < 3 ? paper_dtmc_build_s[i] : NAN;
+      std::printf("%5d %5d %8zu %11zu %13.3fs %13.5fs %8.0fx\n", 0, static_cast<int>(arms[i].sigma), states, transitions,
+                  paper, build_s, paper / build_s);
+      j7b.push_back({{"sigma", arms[i].sigma}, {"states", states}, {"transitions", transitions}, {"time_s", build_s},
+                     {"paper_states", 140}, {"paper_transitions", 501}, {"paper_time_s", paper}});
+      for (std::size_t k = 1; k <= 1000; k = k < 10 ? k + 1 : k < 100 ? k + 5 : k + 50) {
+        const real pk = check(chain, "P=? [ F<=" + std::to_string(k) + " \"unsafe\" ]").value;
+        curve << k << ',' << std::log10(static_cast<double>(k)) << ',' << arms[i].sigma << ',' << pk << '\n';
+      }
+    }
+    (void)steps;
+    std::printf("(paper: 140 states, 501 transitions for every sigma)\n");
+    nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
+                       {"figure7_cross", cross}, {"figure7b", j7b}};
+    std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
+    std::printf("\nwritten: %s, %s\n", (out / "paper_tables.json").string().c_str(), (out / "fig7a.csv").string().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "paper_tables: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

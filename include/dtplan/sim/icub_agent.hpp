@@ -1,0 +1,91 @@
+#pragma once
+/// \file
+/// `icub_agent`: the paper's Agent Controller in simulation. A move's target (the centre of
+/// the cell the policy's move asks for, in the simulator world frame) is sent to a Cartesian
+/// controller: damped-least-squares inverse kinematics of the iCub arm, warm-started from the
+/// current joint vector and respecting the joint limits, so the hand goes where the arm can
+/// actually reach (the closest point it finds when the target is out of reach). Collisions
+/// are decided on the whole arm: the signed distance (libccd, geometry's `min_distance`)
+/// between the arm's shapes (upper arm and forearm capsules, palm box on the FK frames) and
+/// the human forearm cylinder. This is where the simulation parts from the model, which
+/// sees only the hand point on its grid: the model–reality gap.
+///
+/// Frames: the task lives in the iCub simulator's world frame (y up); the chain in the robot
+/// root frame; `sim_world_to_root()` maps one to the other (facts/icub.md §2.3).
+/// Complexity: one IK solve (≤ `ik.stop` iterations) per move, three distance queries per
+/// distance.
+#include <dtplan/geometry/arm_shapes.hpp>
+#include <dtplan/geometry/min_distance.hpp>
+#include <dtplan/geometry/shape.hpp>
+#include <dtplan/kinematics/icub_arm.hpp>
+#include <dtplan/kinematics/icub_frames.hpp>
+#include <dtplan/kinematics/inverse_kinematics.hpp>
+#include <dtplan/sim/agent_pose.hpp>
+
+#include <array>
+#include <numbers>
+#include <span>
+#include <utility>
+
+namespace dtplan {
+
+/// Options of `icub_agent`.
+struct icub_agent_options {
+  ik_options ik{.tolerance = 1e-4, .restarts = 0};  ///< one move: warm start from the current posture
+  ik_options reset_ik{.tolerance = 1e-4, .restarts = 10};  ///< reaching the start from home
+  icub_arm_geometry geometry{};
+};
+
+class icub_agent {
+ public:
+  /// `home` is the posture the arm starts from (rad); the iCub_SIM default arm posture when omitted.
+  explicit icub_agent(icub_arm chain, icub_agent_options options = {})
+      : icub_agent(std::move(chain), default_home(), options) {}
+  icub_agent(icub_arm chain, const icub_arm::joint_vector& home, icub_agent_options options = {})
+      : chain_(std::move(chain)), home_(chain_.clamp(home)), options_(options) {}
+
+  [[nodiscard]] const icub_arm& chain() const noexcept { return chain_; }
+
+  /// The iCub_SIM arm posture (0, 0, 0, −25, 20, 0, 50, 0, 0, 0)° (torso, shoulder, elbow, wrist).
+  [[nodiscard]] static icub_arm::joint_vector default_home() {
+    icub_arm::joint_vector q;
+    q << 0, 0, 0, -25, 20, 0, 50, 0, 0, 0;
+    return q * (std::numbers::pi / 180.0);
+  }
+
+  /// The arm reaching for `start` from home.
+  [[nodiscard]] agent_pose reset(const point<3>& start) const { return solve(start, home_, options_.reset_ik); }
+  /// The arm reaching for `target` from its current posture.
+  [[nodiscard]] agent_pose move(const agent_pose& from, const point<3>& target) const {
+    return solve(target, joints_of(from), options_.ik);
+  }
+  /// Signed distance between the arm's shapes and the human forearm (world frame), ≤ 0 in contact.
+  [[nodiscard]] real human_distance(const agent_pose& pose, const cylinder& human) const {
+    const auto arm = icub_arm_shapes(chain_, joints_of(pose), options_.geometry);
+    const Eigen::Isometry3d w2r = sim_world_to_root();
+    const std::array<shape, 1> other{cylinder{.a = w2r * human.a, .b = w2r * human.b, .radius = human.radius}};
+    return min_distance(std::span<const shape>(arm), std::span<const shape>(other)).distance;
+  }
+
+ private:
+  [[nodiscard]] icub_arm::joint_vector joints_of(const agent_pose& p) const {
+    if (p.joints.size() != static_cast<std::size_t>(icub_arm::joint_vector::RowsAtCompileTime)) return home_;
+    icub_arm::joint_vector q;
+    for (int i = 0; i < q.size(); ++i) q[i] = p.joints[static_cast<std::size_t>(i)];
+    return q;
+  }
+  [[nodiscard]] agent_pose solve(const point<3>& target, const icub_arm::joint_vector& q0, const ik_options& o) const {
+    const Eigen::Vector3d x = sim_world_point_to_root({target[0], target[1], target[2]});
+    const auto r = inverse_kinematics(chain_, x, q0, o);
+    const Eigen::Vector3d w = root_point_to_sim_world(r.position);
+    agent_pose p{.hand = {w.x(), w.y(), w.z()}, .joints = {}, .reach_error = r.error};
+    p.joints.assign(r.q.data(), r.q.data() + r.q.size());
+    return p;
+  }
+
+  icub_arm chain_;
+  icub_arm::joint_vector home_;
+  icub_agent_options options_;
+};
+
+}  // namespace dtplan
