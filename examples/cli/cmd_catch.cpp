@@ -1,0 +1,308 @@
+// dtplan catch CONFIG.json [--out DIR] [--json] [--episodes N] [--seed S] [--agent grid|icub]
+//              [--epsilon E] [--timeout S] [--precision P] [--steps K]
+//
+// The whole pipeline of the paper's Figure 3 for one catch-task configuration, in one process:
+//   generate  the composed task's tables (the Domain Generator), written as NAME.pomdp and
+//             NAME.pomdpx (an MDP with full observability, as the paper's DDL generator did);
+//   solve     MDP: value iteration (ε = 1e-6) -> NAME.policy.csv; POMDP: the SARSOP-like solver
+//             -> NAME.policy (APPL XML), its bounds against time -> NAME.bounds.csv;
+//   check     the DTMC the policy induces: P=? [ F "unsafe" ] (p_collision), P=? [ F "goal" ],
+//             P=? [ F<=k "unsafe" ] for k = 1..K (the paper's Figure 7a), exported as
+//             NAME.tra/.lab/.pm (PRISM) and NAME.drn (Storm); the DTMC's size counts the states
+//             reachable from the start (the paper's 140-state chain);
+//   unsafe?   when p_collision > ε: the most probable paths into "unsafe" (counterexample)
+//             -> NAME.counterexample.txt (repair and constrained synthesis join here once the
+//             library has them);
+//   simulate  the continuous-space Policy Simulator -> NAME.traces.csv;
+//   report    NAME.json (and stdout with --json) with states, actions, observations,
+//             domain_time_s, policy_time_s, catch_rate, collision_rate, steps_to_catch_mean,
+//             steps_to_catch_median, p_collision, dtmc_states, dtmc_transitions, check_time_s.
+// POMDP configurations stop after solve: their policies act on beliefs (check and simulate
+// are null). Progress lines go to stderr. Exit status 0 (1 when the policy is unsafe beyond ε
+// and nothing repaired it), 2 on bad input.
+#include "command.hpp"
+#include "simulate_common.hpp"
+
+#include <dtplan/io/appl_policy.hpp>
+#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/drn.hpp>
+#include <dtplan/io/pomdpx.hpp>
+#include <dtplan/io/prism.hpp>
+#include <dtplan/model/materialise.hpp>
+#include <dtplan/problems/catch_task.hpp>
+#include <dtplan/solver/sarsop.hpp>
+#include <dtplan/solver/value_iteration.hpp>
+#include <dtplan/verify/check.hpp>
+#include <dtplan/verify/counterexample.hpp>
+#include <dtplan/verify/induced_dtmc.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace dtplan;
+namespace fs = std::filesystem;
+
+struct catch_request {
+  std::string config, out = "out", agent = "grid";
+  std::size_t episodes = 1000, steps = 30;
+  std::uint64_t seed = 1;
+  double epsilon = 0.05, timeout_s = 60.0, precision = 1e-3;
+  bool json = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::ofstream open_output(const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw error({.message = "cannot write " + path.string(), .hint = "check that --out names a writable directory"});
+  out.precision(17);
+  return out;
+}
+
+void stage(const char* name, const std::string& what) { std::fprintf(stderr, "[catch] %s: %s\n", name, what.c_str()); }
+
+// States reachable from the start in the induced chain, and their transitions.
+template <class D>
+std::pair<std::size_t, std::size_t> reachable_size(const D& chain) {
+  std::vector<bool> seen(chain.num_states(), false);
+  std::vector<state_index> stack;
+  for (auto [s, p] : chain.initial_distribution())
+    if (!seen[s]) seen[s] = true, stack.push_back(s);
+  std::size_t states = 0, transitions = 0;
+  while (!stack.empty()) {
+    const state_index s = stack.back();
+    stack.pop_back();
+    ++states;
+    for_each_successor(chain, s, [&](state_index t, real) {
+      ++transitions;
+      if (!seen[t]) seen[t] = true, stack.push_back(t);
+    });
+  }
+  return {states, transitions};
+}
+
+template <class Task>
+int run_mdp(const catch_request& req, const task_config& config, const Task& task, const sparse_mdp& m,
+            const fs::path& base, nlohmann::json& report) {
+  // ---- solve
+  stage("solve", "value iteration on " + std::to_string(m.num_states()) + " states");
+  auto last = std::chrono::steady_clock::now();
+  const mdp_solution sol = solve(
+      value_iteration{.epsilon = 1e-6,
+                      .progress =
+                          [&last](const progress_report& r) {
+                            if (std::chrono::steady_clock::now() - last < std::chrono::milliseconds(500)) return;
+                            last = std::chrono::steady_clock::now();
+                            std::fprintf(stderr, "[catch] solve: sweep %zu, %.2f s, residual %.3g\n", r.iteration,
+                                         r.elapsed_s, r.residual);
+                          }},
+      m);
+  report["policy_time_s"] = sol.time_s;
+  report["solver"] = {{"algorithm", "value_iteration"}, {"status", std::string(to_string(sol.status))},
+                      {"iterations", sol.iterations}, {"bound", cli::number_or_null(sol.bound)}};
+  {
+    auto out = open_output(base.string() + ".policy.csv");
+    out << "state,action\n";
+    for (state_index s = 0; s < m.num_states(); ++s) out << task.state_name(s) << ',' << task.action_name(sol.policy[s]) << '\n';
+  }
+  std::fprintf(stderr, "[catch] solve: %s after %zu sweeps in %.3f s\n", std::string(to_string(sol.status)).c_str(),
+               sol.iterations, sol.time_s);
+
+  // ---- check
+  stage("check", "inducing the DTMC and checking P=? [ F \"unsafe\" ]");
+  const auto check_start = std::chrono::steady_clock::now();
+  const std::vector<state_label> labels{{"unsafe", [&](state_index s) { return task.is_unsafe(s); }},
+                                        {"goal", [&](state_index s) { return task.is_goal(s); }},
+                                        {"end", [&](state_index s) { return task.is_end(s); }}};
+  const auto chain = induce(m, sol.policy, labels);
+  const auto [reach_states, reach_transitions] = reachable_size(chain);
+  const double build_s = seconds_since(check_start);
+  const check_result unsafe = check(chain, "P=? [ F \"unsafe\" ]");
+  const check_result goal = check(chain, "P=? [ F \"goal\" ]");
+  const double check_s = seconds_since(check_start);
+  std::vector<real> by_steps;
+  for (std::size_t k = 1; k <= req.steps; ++k)
+    by_steps.push_back(check(chain, "P=? [ F<=" + std::to_string(k) + " \"unsafe\" ]").value);
+  report["p_collision"] = unsafe.value;
+  report["p_collision_error"] = unsafe.error_bound;
+  report["p_goal"] = goal.value;
+  report["p_collision_by_steps"] = by_steps;
+  report["dtmc_states"] = reach_states;
+  report["dtmc_transitions"] = reach_transitions;
+  report["dtmc_states_total"] = chain.num_states();
+  report["dtmc_build_time_s"] = build_s;
+  report["check_time_s"] = check_s;
+  std::fprintf(stderr, "[catch] check: P(collision) = %.6g, P(catch) = %.6g; %zu reachable states, %zu transitions, %.3f s\n",
+               unsafe.value, goal.value, reach_states, reach_transitions, check_s);
+  stage("check", "writing PRISM and DRN files of the induced chain");
+  {
+    auto tra = open_output(base.string() + ".tra");
+    write_prism_tra(tra, chain);
+    auto lab = open_output(base.string() + ".lab");
+    write_prism_lab(lab, chain);
+    auto pm = open_output(base.string() + ".pm");
+    write_prism_pm(pm, chain, "dtplan_chain", chain.state_rewards());
+    auto drn = open_output(base.string() + ".drn");
+    write_drn(drn, chain);
+  }
+
+  // ---- unsafe: counterexample
+  int status = cli::ok;
+  report["epsilon"] = req.epsilon;
+  report["safe"] = unsafe.value <= req.epsilon;
+  if (unsafe.value > req.epsilon) {
+    stage("counterexample", "most probable paths into \"unsafe\"");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", req.epsilon);
+    const counterexample_result cx =
+        counterexample(chain, std::string("P<=") + buf + " [ F \"unsafe\" ]", {.max_paths = 20, .subsystem = false});
+    auto out = open_output(base.string() + ".counterexample.txt");
+    out << "# the most probable paths into \"unsafe\" (probability, cumulative, states)\n";
+    real cumulative = 0.0;
+    for (const auto& p : cx.paths) {
+      cumulative += p.probability;
+      out << p.probability << ' ' << cumulative;
+      for (state_index s : p.states) out << ' ' << task.state_name(s);
+      out << '\n';
+    }
+    report["counterexample"] = {{"paths", cx.paths.size()}, {"mass", cx.mass}, {"status", to_string(cx.status)},
+                                {"file", base.filename().string() + ".counterexample.txt"}};
+    report["repair"] = "not available in this build (verify/repair.hpp pending)";
+    status = cli::property_violated;
+  }
+
+  // ---- simulate
+  simulation_options o = cli::simulation_options_for(config);
+  o.episodes = req.episodes;
+  o.seed = req.seed;
+  o.traces = 10;
+  stage("simulate", std::to_string(o.episodes) + " episodes, " + req.agent + " agent, sigma " + std::to_string(o.sigma) + " m");
+  const simulation_result r = cli::run_simulation(task, config, req.agent, sol.policy, o);
+  cli::write_traces(base.string() + ".traces.csv", r, task);
+  const nlohmann::json sim = cli::simulation_json(r, o, req.agent);
+  for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median"})
+    report[key] = sim[key];
+  report["simulation"] = sim;
+  const model_gap gap = compare_with_model(unsafe.value, r.collisions, r.episodes);
+  report["model_agrees"] = gap.agrees;
+  if (!gap.agrees) report["model_note"] = gap.note;
+  std::fprintf(stderr, "[catch] simulate: catch rate %.4f, collision rate %.4f, steps to catch mean %.3f (%.3f s)\n",
+               r.catch_rate, r.collision_rate, r.steps_to_catch.mean, r.time_s);
+  return status;
+}
+
+int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& base, nlohmann::json& report) {
+  stage("solve", "SARSOP-like point-based solver, precision " + std::to_string(req.precision) + ", timeout " +
+                     std::to_string(req.timeout_s) + " s");
+  auto bounds = open_output(base.string() + ".bounds.csv");
+  bounds << "time_s,trials,lower,upper\n";
+  const point_based_result r =
+      solve(sarsop{.precision = req.precision, .timeout_s = req.timeout_s, .progress_interval_s = 0.2,
+                   .progress =
+                       [&bounds](const progress_report& q) {
+                         bounds << q.elapsed_s << ',' << q.iteration << ',' << q.lower << ',' << q.upper << '\n';
+                         std::fprintf(stderr, "[catch] solve:%s\n", sarsop_progress_line(q).c_str());
+                       }},
+            p);
+  bounds << r.time_s << ',' << r.iterations << ',' << r.lower << ',' << r.upper << '\n';
+  write_appl_policy(r.policy, fs::path(base.string() + ".policy"));
+  report["policy_time_s"] = r.time_s;
+  report["solver"] = {{"algorithm", "sarsop"}, {"status", std::string(to_string(r.status))}, {"lower", r.lower},
+                      {"upper", r.upper}, {"trials", r.iterations}, {"alpha_vectors", r.policy.size()}};
+  std::fprintf(stderr, "[catch] solve: %s, bounds [%.6g, %.6g] in %.3f s\n", std::string(to_string(r.status)).c_str(),
+               r.lower, r.upper, r.time_s);
+  for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median", "p_collision",
+                          "dtmc_states", "dtmc_transitions", "check_time_s"})
+    report[key] = nullptr;
+  report["note"] = "a POMDP policy acts on beliefs: the induced-DTMC check and the state simulator apply to MDP policies";
+  return cli::ok;
+}
+
+int run(const catch_request& req) {
+  const auto start = std::chrono::steady_clock::now();
+  const task_config config = read_task_config(req.config);
+  const std::string name = config.name.empty() ? fs::path(req.config).stem().string() : config.name;
+  fs::create_directories(req.out);
+  const fs::path base = fs::path(req.out) / name;
+  nlohmann::json report{{"config", req.config}, {"name", name}, {"model", config.model}};
+  int status = cli::ok;
+  with_task(config, [&](const auto& task) {
+    using task_type = std::decay_t<decltype(task)>;
+    stage("generate", "materialising " + std::to_string(task.num_states()) + " states x " +
+                          std::to_string(task.num_actions()) + " actions");
+    const auto gen_start = std::chrono::steady_clock::now();
+    auto tables = materialise(task, {.names = true});
+    const double domain_s = seconds_since(gen_start);
+    report["states"] = tables.num_states();
+    report["actions"] = tables.num_actions();
+    report["transitions"] = tables.num_transitions();
+    report["domain_time_s"] = domain_s;
+    stage("generate", "writing " + base.filename().string() + ".pomdp and .pomdpx");
+    if constexpr (Pomdp<task_type>) {
+      report["observations"] = tables.num_observations();
+      write_pomdp(tables, fs::path(base.string() + ".pomdp"));
+      write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      status = run_pomdp(req, tables, base, report);
+    } else {
+      const sparse_pomdp full = fully_observable(tables);
+      report["observations"] = full.num_observations();
+      write_pomdp(full, fs::path(base.string() + ".pomdp"));
+      write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      status = run_mdp(req, config, task, tables, base, report);
+    }
+  });
+  report["total_time_s"] = seconds_since(start);
+  {
+    auto out = open_output(base.string() + ".json");
+    out << report.dump(2) << '\n';
+  }
+  if (req.json) {
+    std::cout << report.dump(2) << '\n';
+  } else {
+    const auto num = [&](const char* k) { return report[k].is_number() ? report[k].get<double>() : std::nan(""); };
+    std::printf("%s: %zu states, %zu actions, %zu observations; generated in %.3f s, planned in %.3f s\n", name.c_str(),
+                report["states"].get<std::size_t>(), report["actions"].get<std::size_t>(),
+                report["observations"].get<std::size_t>(), num("domain_time_s"), num("policy_time_s"));
+    if (report["p_collision"].is_number())
+      std::printf("P(collision) = %.6g (DTMC %g states, %g transitions, %.3f s); simulated: catch %.4f, collision %.4f, "
+                  "steps to catch mean %.3f, median %.1f\n",
+                  num("p_collision"), num("dtmc_states"), num("dtmc_transitions"), num("check_time_s"),
+                  num("catch_rate"), num("collision_rate"), num("steps_to_catch_mean"), num("steps_to_catch_median"));
+    std::printf("artefacts in %s\n", req.out.c_str());
+  }
+  return status;
+}
+
+const bool registered = dtplan::cli::register_command(
+    {.name = "catch", .order = 70, .setup = [](CLI::App& app) {
+       auto r = std::make_shared<catch_request>();
+       auto* cmd = app.add_subcommand("catch", "The whole pipeline on one catch-task configuration: generate, solve, "
+                                               "check, simulate, and every artefact written");
+       cmd->add_option("config", r->config, "task configuration (JSON)")->required()->check(CLI::ExistingFile);
+       cmd->add_option("--out", r->out, "directory for the artefacts (default out)");
+       cmd->add_option("--episodes", r->episodes, "simulated episodes (default 1000)")->check(CLI::Range(1, 100000000));
+       cmd->add_option("--seed", r->seed, "simulation seed (default 1)");
+       cmd->add_option("--agent", r->agent, "simulated agent: grid (default) or icub")->check(CLI::IsMember({"grid", "icub"}));
+       cmd->add_option("--epsilon", r->epsilon, "the policy is unsafe when P(collision) > E (default 0.05)")
+           ->check(CLI::Range(0.0, 1.0));
+       cmd->add_option("--steps", r->steps, "Figure 7a: P(collision within k steps) for k = 1..K (default 30)");
+       cmd->add_option("--timeout", r->timeout_s, "POMDP: solver time limit in seconds (default 60)");
+       cmd->add_option("--precision", r->precision, "POMDP: target bound gap (default 1e-3)");
+       cmd->add_flag("--json", r->json, "print the report as JSON");
+       cmd->callback([r] { dtplan::cli::set_exit_status(run(*r)); });
+     }});
+
+}  // namespace
