@@ -4,7 +4,7 @@
 set -euo pipefail
 
 DTPLAN_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-graph-dev doctest-dev libccd-dev
-                 nlohmann-json3-dev libbenchmark-dev libcli11-dev)
+                 nlohmann-json3-dev libbenchmark-dev libcli11-dev python3-matplotlib)
 
 missing=()
 for pkg in "${DTPLAN_PACKAGES[@]}"; do
