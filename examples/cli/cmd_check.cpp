@@ -154,7 +154,7 @@ randomised_policy read_policy(const std::string& path, const sparse_mdp& m) {
 // ---- output ----
 
 template <class D>
-int report(const check_request& req, const D& chain, const pctl::property& property, const check_options& options,
+int report(const check_request& req, const D& chain, const pctl::property& property, const verify_options& options,
            std::size_t transitions, double load_s) {
   const check_result r = check(chain, property, options);
   if (!req.values.empty()) {
@@ -219,7 +219,7 @@ void export_chain(const std::string& base, const D& chain, std::span<const real>
 }
 
 int run(const check_request& req) {
-  check_options options;
+  verify_options options;
   if (req.precision) options.precision = *req.precision;
   if (req.exact) options.method = solution_method::sparse_lu;
   const auto start = std::chrono::steady_clock::now();

@@ -200,7 +200,7 @@ TEST_CASE("check: unknown labels are located in the property") {
 
 TEST_CASE("check: the sparse-LU option agrees, with a certified error bound") {
   const sparse_dtmc d = walk();
-  const check_options lu{.method = solution_method::sparse_lu};
+  const verify_options lu{.method = solution_method::sparse_lu};
   const check_result p = check(d, "P=? [ F \"top\" ]", lu);
   CHECK(p.value == doctest::Approx(1.0 / 7).epsilon(1e-14));
   CHECK(p.error_bound <= 1e-14);

@@ -70,7 +70,7 @@ struct reward_structure {
   std::vector<real> transition_rewards;  ///< empty: zero
 };
 
-struct check_options {
+struct verify_options {
   real precision = 1e-6;                 ///< bound on |reported − exact| at every state (absolute)
   solution_method method = solution_method::interval_iteration;
   std::size_t max_iterations = 10'000'000;  ///< per component; reaching it sets status iteration_limit
@@ -129,7 +129,7 @@ class checker {
  public:
   using graph_type = std::conditional_t<segmented_graph<D>, D, dtmc_graph<D>>;
 
-  checker(const D& dtmc, const check_options& options)
+  checker(const D& dtmc, const verify_options& options)
       : dtmc_(dtmc), view_(dtmc), options_(options), n_(dtmc.num_states()) {
     if (!(options.precision > 0.0)) throw error({.message = "the precision must be positive", .found = number_text(options.precision)});
   }
@@ -500,7 +500,7 @@ class checker {
     resolved_rewards r{dtmc_.state_rewards(), {}};
     if constexpr (requires { dtmc_.transition_rewards(); }) r.transition = dtmc_.transition_rewards();
     if (r.state.empty() && r.transition.empty())
-      throw located(f, "the chain has no rewards", "", "give a reward structure (--srew / --trew, or check_options::rewards)");
+      throw located(f, "the chain has no rewards", "", "give a reward structure (--srew / --trew, or verify_options::rewards)");
     return r;
   }
 
@@ -721,7 +721,7 @@ class checker {
 
   const D& dtmc_;
   dtmc_graph<D> view_;
-  const check_options& options_;
+  const verify_options& options_;
   std::size_t n_;
   std::optional<reverse_dtmc> reverse_;
   check_status status_ = check_status::exact;
@@ -734,14 +734,14 @@ class checker {
 /// Checks a parsed property on a chain. Throws `dtplan::error` (with the property's
 /// column) for unknown labels or reward structures.
 template <Dtmc D>
-[[nodiscard]] check_result check(const D& dtmc, const pctl::property& property, const check_options& options = {}) {
+[[nodiscard]] check_result check(const D& dtmc, const pctl::property& property, const verify_options& options = {}) {
   if (!property.formula) throw error("empty property");
   return detail::checker<D>(dtmc, options).run(property);
 }
 
 /// Parses and checks a property in PRISM syntax.
 template <Dtmc D>
-[[nodiscard]] check_result check(const D& dtmc, std::string_view property, const check_options& options = {}) {
+[[nodiscard]] check_result check(const D& dtmc, std::string_view property, const verify_options& options = {}) {
   return check(dtmc, pctl::parse(property), options);
 }
 

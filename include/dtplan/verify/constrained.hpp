@@ -351,7 +351,7 @@ template <Mdp M>
     state_set unsafe_copy = unsafe;
     const std::vector<state_label> labels{{o.unsafe_label, [&unsafe_copy](state_index s) { return unsafe_copy.contains(s); }}};
     auto chain = induce(m, p, labels);
-    check_options copt;
+    verify_options copt;
     copt.precision = 1e-12;
     const check_result c = check(chain, "P=? [ F \"" + o.unsafe_label + "\" ]", copt);
     r.checked_risk = c.value;

@@ -386,7 +386,7 @@ template <Dtmc D>
   for (auto [s, p] : init) b.add_label("init", s);
   b.set_initial_distribution(std::move(init));
   out.dtmc = std::move(b).build();
-  check_options opt;
+  verify_options opt;
   opt.precision = precision;
   const check_result r = check(out.dtmc, "P=? [ F \"target\" ]", opt);
   out.probability = r.value;
@@ -423,7 +423,7 @@ template <Dtmc D>
   {
     auto q = std::make_shared<pctl::state_formula>(f);
     q->cmp = pctl::comparison::query;
-    check_options opt;
+    verify_options opt;
     opt.precision = options.precision;
     const check_result c = check(dtmc, pctl::property{q, pctl::to_string(*q)}, opt);
     r.probability = c.value;
