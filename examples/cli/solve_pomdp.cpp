@@ -12,6 +12,7 @@
 #include "solve_request.hpp"
 
 #include <dtplan/core/error.hpp>
+#include <dtplan/io/appl_policy.hpp>
 #include <dtplan/io/read_model.hpp>
 #include <dtplan/solver/pbvi.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
@@ -21,6 +22,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -86,8 +88,8 @@ int solve_pomdp(const solve_request& req) {
   }
 
   if (!req.policy_path.empty())
-    throw error({.message = "writing .policy files is not available in this build",
-                 .hint = "run without --policy; the APPL policy writer (io/appl_policy.hpp) is not yet part of dtplan"});
+    write_appl_policy(r.policy, std::filesystem::path(req.policy_path),
+                      {.model = std::filesystem::path(req.model_path).filename().string()});
 
   if (req.json) {
     nlohmann::json j{{"model", req.model_path},
