@@ -4,7 +4,7 @@
 ///
 /// Each control step i:
 /// 1. the continuous state (hand position, grasp flag, ball position) is discretised by the
-///    task's D: the hand's workspace cell, the grasp flag, and the trajectory sample nearest
+///    task's D: the hand's workspace cell (the nearest cell when the hand is outside the box), the grasp flag, and the trajectory sample nearest
 ///    to the ball; the policy gives the action for that state;
 /// 2. a grasp with the hand open while the hand is within the catch distance of the ball's
 ///    grasp point (the task's `catch_rule`, in continuous space) catches the ball at once (the
@@ -173,7 +173,7 @@ template <class Task, class Agent, class Policy>
                     .radius = static_cast<real>(p.human.radius())};
   };
   const auto discretise = [&](const point<3>& hand, bool grasp, const point<3>& ball) -> state_index {
-    const std::size_t cell = grid.index(hand);
+    const std::size_t cell = grid.index(grid.region().clamp(hand));  // an arm may end beyond the box: nearest cell
     const std::size_t k = nearest_sample(ball);
     if (auto s = task.index_of(cell, grasp, k)) return *s;
     return *task.index_of(cell, false, k);  // `graspable` mode: an empty grasp is the open hand
@@ -210,7 +210,7 @@ template <class Task, class Agent, class Policy>
       r.outcome = episode_outcome::caught;
       return r;
     }
-    std::size_t target = grid.index(pose.hand);
+    std::size_t target = grid.index(grid.region().clamp(pose.hand));
     if constexpr (requires { p.controller.next(target, act.move); }) {
       target = static_cast<std::size_t>(p.controller.next(target, act.move));
     } else {
