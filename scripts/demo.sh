@@ -7,7 +7,7 @@
 # Everything is written under out/. Takes a few minutes after the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
+bash scripts/install_deps.sh python3-matplotlib
 
 cmake --preset release -G Ninja -DDTPLAN_BUILD_BENCHMARKS=ON >/dev/null
 cmake --build --preset release -j "$(nproc)" --target dtplan_cli paper_tables

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian packages dtplan needs, if any is missing. Idempotent and
-# quiet when everything is there. Sourced by test.sh and demo.sh.
+# quiet when everything is there. Run by test.sh and demo.sh; extra package
+# names given as arguments are installed too (demo.sh adds python3-matplotlib
+# for the plots, which the tests do not need).
 set -euo pipefail
 
 DTPLAN_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-graph-dev doctest-dev libccd-dev
-                 nlohmann-json3-dev libbenchmark-dev libcli11-dev python3-matplotlib)
+                 nlohmann-json3-dev libbenchmark-dev libcli11-dev "$@")
 
 missing=()
 for pkg in "${DTPLAN_PACKAGES[@]}"; do
