@@ -75,8 +75,8 @@ struct arm_model {
 struct measured {
   std::size_t states = 0, actions = 0, observations = 0;
   double domain_s = 0.0, policy_s = 0.0;
-  simulation_result sim;
-  simulation_options sim_options;
+  task_simulation_result sim;
+  task_simulation_options sim_options;
   bool simulated = false;
   std::string solver_status;
   double lower = NAN, upper = NAN;
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
           const mdp_solution s = solve(value_iteration{.epsilon = 1e-6}, tables);
           r.policy_s = s.time_s;
           r.solver_status = std::string(to_string(s.status));
-          simulation_options o;
+          task_simulation_options o;
           o.episodes = episodes;
           o.seed = 1;
           o.sigma = c.noise.sigma * metres_per_sample(c);

@@ -185,12 +185,12 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   }
 
   // ---- simulate
-  simulation_options o = cli::simulation_options_for(config);
+  task_simulation_options o = cli::simulation_options_for(config);
   o.episodes = req.episodes;
   o.seed = req.seed;
   o.traces = 10;
   stage("simulate", std::to_string(o.episodes) + " episodes, " + req.agent + " agent, sigma " + std::to_string(o.sigma) + " m");
-  const simulation_result r = cli::run_simulation(task, config, req.agent, sol.policy, o);
+  const task_simulation_result r = cli::run_simulation(task, config, req.agent, sol.policy, o);
   cli::write_traces(base.string() + ".traces.csv", r, task);
   const nlohmann::json sim = cli::simulation_json(r, o, req.agent);
   for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median"})

@@ -38,7 +38,7 @@ void run(const simulate_request& req) {
   const task_config config = read_task_config(req.config);
   with_task_mdp(config, [&](const auto& task) {
     const deterministic_policy policy = cli::read_task_policy(req.policy, task);
-    simulation_options o = cli::simulation_options_for(config, req.sigma_m, req.mu_m);
+    task_simulation_options o = cli::simulation_options_for(config, req.sigma_m, req.mu_m);
     o.episodes = req.episodes;
     o.seed = req.seed;
     o.max_steps = req.max_steps;
@@ -47,7 +47,7 @@ void run(const simulate_request& req) {
       o.progress = [](const progress_report& r) {
         std::fprintf(stderr, "simulate: %zu/%zu episodes, %.2f s\n", r.iteration, r.size, r.elapsed_s);
       };
-    const simulation_result r = cli::run_simulation(task, config, req.agent, policy, o);
+    const task_simulation_result r = cli::run_simulation(task, config, req.agent, policy, o);
     if (!req.traces.empty()) cli::write_traces(req.traces, r, task);
     std::optional<model_gap> gap;
     if (req.p_collision) gap = compare_with_model(*req.p_collision, r.collisions, r.episodes);

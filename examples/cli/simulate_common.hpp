@@ -31,9 +31,9 @@ inline real metres_per_sample(const task_config& c) {
 }
 
 /// The simulator's noise for a configuration (see the file comment).
-inline simulation_options simulation_options_for(const task_config& c, std::optional<double> sigma_m = {},
+inline task_simulation_options simulation_options_for(const task_config& c, std::optional<double> sigma_m = {},
                                                  std::optional<double> mu_m = {}) {
-  simulation_options o;
+  task_simulation_options o;
   o.sigma = sigma_m ? *sigma_m : c.noise.sigma * metres_per_sample(c);
   const real mu = mu_m ? *mu_m : c.noise.mu * metres_per_sample(c);
   const point<3> dir = c.trajectory.type == "line" ? c.trajectory.direction : point<3>{1.0, 0.0, 0.0};
@@ -44,8 +44,8 @@ inline simulation_options simulation_options_for(const task_config& c, std::opti
 /// Runs the simulation with the agent named "grid" (the model's ideal controller) or "icub"
 /// (the iCub arm through its Cartesian controller; the configuration's /controller/arm and version).
 template <class Task, class Policy>
-simulation_result run_simulation(const Task& task, const task_config& c, const std::string& agent, const Policy& policy,
-                                 const simulation_options& o) {
+task_simulation_result run_simulation(const Task& task, const task_config& c, const std::string& agent, const Policy& policy,
+                                 const task_simulation_options& o) {
   if (agent == "grid") return simulate(task, grid_agent{}, policy, o);
   if (agent == "icub") {
     const icub_agent a(make_icub_arm({.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
@@ -110,7 +110,7 @@ deterministic_policy read_task_policy(const std::string& path, const Task& task)
 
 inline nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
-inline nlohmann::json simulation_json(const simulation_result& r, const simulation_options& o, const std::string& agent) {
+inline nlohmann::json simulation_json(const task_simulation_result& r, const task_simulation_options& o, const std::string& agent) {
   const auto& s = r.steps_to_catch;
   return {{"agent", agent},
           {"episodes", r.episodes},
@@ -133,7 +133,7 @@ inline nlohmann::json simulation_json(const simulation_result& r, const simulati
 
 /// Writes the recorded traces; throws `error` when the file cannot be written.
 template <class Task>
-void write_traces(const std::string& path, const simulation_result& r, const Task& task) {
+void write_traces(const std::string& path, const task_simulation_result& r, const Task& task) {
   std::ofstream out(path);
   if (!out) throw error({.message = "cannot write " + path, .hint = "check that the directory exists and is writable"});
   write_trace_csv(out, r.traces, [&](action_index a) { return task.action_name(a); });

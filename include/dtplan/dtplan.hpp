@@ -2,9 +2,19 @@
 /// \file
 /// Umbrella header: all of dtplan's public modules.
 #include <dtplan/concepts.hpp>
+#include <dtplan/controller.hpp>
 #include <dtplan/core.hpp>
 #include <dtplan/discretise.hpp>
 #include <dtplan/fwd.hpp>
+#include <dtplan/geometry.hpp>
+#include <dtplan/io.hpp>
+#include <dtplan/kinematics.hpp>
 #include <dtplan/model.hpp>
 #include <dtplan/policy.hpp>
+#include <dtplan/problems.hpp>
+#include <dtplan/reward.hpp>
+#include <dtplan/sim.hpp>
+#include <dtplan/solver.hpp>
 #include <dtplan/space.hpp>
+#include <dtplan/trajectory.hpp>
+#include <dtplan/verify.hpp>

@@ -90,7 +90,7 @@ TEST_CASE("without noise the simulation follows the model's path exactly (collis
     const sparse_mdp tables = materialise(m);
     const mdp_solution sol = solve(value_iteration{.epsilon = 1e-8}, tables);
     const model_path path = follow(m, sol.policy);
-    const simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 5, .seed = 3, .traces = 1});
+    const task_simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 5, .seed = 3, .traces = 1});
     CHECK(r.episodes == 5);
     // Every episode is the same: the noise is zero.
     for (const auto& e : r.outcomes) {
@@ -119,8 +119,8 @@ TEST_CASE("collisions decided by libccd in continuous space agree with the model
   std::size_t checked = 0, unsafe = 0;
   for (std::uint64_t salt = 1; salt <= 60; ++salt) {
     const hashed_policy pi{m.num_actions(), salt};
-    simulation_options o{.episodes = 1, .seed = 1, .traces = 1};
-    const simulation_result r = simulate(m, grid_agent{}, pi, o);
+    task_simulation_options o{.episodes = 1, .seed = 1, .traces = 1};
+    const task_simulation_result r = simulate(m, grid_agent{}, pi, o);
     for (std::size_t i = 1; i < r.traces.size(); ++i) {
       const trace_row& row = r.traces[i];
       const auto& grid = m.params().workspace;
@@ -156,9 +156,9 @@ TEST_CASE("collisions decided by libccd in continuous space agree with the model
 TEST_CASE("Monte-Carlo runs are reproducible and each episode can be replayed alone") {
   const mdp<paper_task> m(paper_parameters(1.0, false));
   const mdp_solution sol = solve(value_iteration{.epsilon = 1e-6}, materialise(m));
-  const simulation_options o{.episodes = 60, .seed = 11, .sigma = 0.02};
-  const simulation_result a = simulate(m, grid_agent{}, sol.policy, o);
-  const simulation_result b = simulate(m, grid_agent{}, sol.policy, o);
+  const task_simulation_options o{.episodes = 60, .seed = 11, .sigma = 0.02};
+  const task_simulation_result a = simulate(m, grid_agent{}, sol.policy, o);
+  const task_simulation_result b = simulate(m, grid_agent{}, sol.policy, o);
   REQUIRE(a.outcomes.size() == 60);
   for (std::size_t e = 0; e < 60; ++e) {
     CHECK(a.outcomes[e].outcome == b.outcomes[e].outcome);
@@ -174,7 +174,7 @@ TEST_CASE("Monte-Carlo runs are reproducible and each episode can be replayed al
   for (const auto& e : a.outcomes) differ = differ || e.steps != a.outcomes[0].steps || e.outcome != a.outcomes[0].outcome;
   CHECK(differ);
   // Another seed, other draws.
-  const simulation_result c = simulate(m, grid_agent{}, sol.policy, {.episodes = 60, .seed = 12, .sigma = 0.02});
+  const task_simulation_result c = simulate(m, grid_agent{}, sol.policy, {.episodes = 60, .seed = 12, .sigma = 0.02});
   bool other = false;
   for (std::size_t e = 0; e < 60; ++e) other = other || c.outcomes[e].steps != a.outcomes[e].steps;
   CHECK(other);
@@ -186,7 +186,7 @@ TEST_CASE("the catch gets harder as the continuous noise grows") {
   const mdp_solution sol = solve(value_iteration{.epsilon = 1e-6}, materialise(m));
   real last = 2.0;
   for (real sigma : {0.0, 0.005, 0.02}) {
-    const simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 300, .seed = 5, .sigma = sigma});
+    const task_simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 300, .seed = 5, .sigma = sigma});
     CAPTURE(sigma);
     CHECK(r.catch_rate < last + 1e-12);
     last = r.catch_rate;
@@ -197,7 +197,7 @@ TEST_CASE("the catch gets harder as the continuous noise grows") {
 TEST_CASE("traces as CSV: a header and one row per step") {
   const mdp<paper_task> m(paper_parameters(0.0, true));
   const mdp_solution sol = solve(value_iteration{.epsilon = 1e-6}, materialise(m));
-  const simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 2, .traces = 2});
+  const task_simulation_result r = simulate(m, grid_agent{}, sol.policy, {.episodes = 2, .traces = 2});
   std::ostringstream out;
   write_trace_csv(out, r.traces, [&](action_index a) { return m.action_name(a); });
   std::istringstream in(out.str());

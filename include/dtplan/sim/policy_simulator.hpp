@@ -69,7 +69,7 @@ enum class episode_outcome {
 }
 
 /// Options of `simulate`.
-struct simulation_options {
+struct task_simulation_options {
   std::size_t episodes = 100;
   std::uint64_t seed = 1;
   real sigma = 0.0;                 ///< m, standard deviation of the ball noise on each coordinate
@@ -104,7 +104,7 @@ struct episode_result {
 };
 
 /// The Monte-Carlo result. `status`: converged when every episode ran.
-struct simulation_result {
+struct task_simulation_result {
   std::size_t episodes = 0, catches = 0, collisions = 0, misses = 0;
   real catch_rate = 0.0, collision_rate = 0.0;
   interval catch_95{}, collision_95{};  ///< Wilson 95%
@@ -135,7 +135,7 @@ namespace detail {
 template <class Task, class Agent, class Policy>
   requires PolicyFor<Policy, state_index>
 [[nodiscard]] episode_result simulate_episode(const Task& task, const Agent& agent, const Policy& policy,
-                                              const simulation_options& o, std::size_t episode,
+                                              const task_simulation_options& o, std::size_t episode,
                                               std::vector<trace_row>* trace = nullptr) {
   const auto& p = task.params();
   const auto& grid = p.workspace;
@@ -244,8 +244,8 @@ template <class Task, class Agent, class Policy>
 /// non-finite noise parameters.
 template <class Task, class Agent, class Policy>
   requires PolicyFor<Policy, state_index>
-[[nodiscard]] simulation_result simulate(const Task& task, const Agent& agent, const Policy& policy,
-                                         const simulation_options& o = {}) {
+[[nodiscard]] task_simulation_result simulate(const Task& task, const Agent& agent, const Policy& policy,
+                                         const task_simulation_options& o = {}) {
   if (!(o.sigma >= 0.0) || !std::isfinite(o.sigma) || !std::isfinite(o.mu[0]) || !std::isfinite(o.mu[1]) ||
       !std::isfinite(o.mu[2]))
     throw error({.message = "invalid simulation noise", .expected = "finite mu and sigma >= 0 (metres)",
@@ -254,7 +254,7 @@ template <class Task, class Agent, class Policy>
     throw error({.message = "invalid simulation time step", .expected = "a positive time step (s)",
                  .found = std::to_string(o.time_step)});
   const auto start = std::chrono::steady_clock::now();
-  simulation_result r;
+  task_simulation_result r;
   r.episodes = o.episodes;
   r.outcomes.reserve(o.episodes);
   std::vector<real> steps;
