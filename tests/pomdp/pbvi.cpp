@@ -10,13 +10,7 @@
 
 using namespace dtplan;
 
-namespace {
-std::vector<real> dense(const belief& b, std::size_t n) {
-  std::vector<real> d(n, 0.0);
-  for (auto [s, p] : b) d[s] = p;
-  return d;
-}
-}  // namespace
+using test::dense;
 
 TEST_CASE("PBVI and Perseus on tiger: below V*, and close to it") {
   const auto m = test::tiger(0.95);

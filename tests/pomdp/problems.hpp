@@ -4,6 +4,7 @@
 // the belief tree), which brackets V* by the discounted tail of the rewards.
 #include <dtplan/model/sparse_mdp.hpp>
 #include <dtplan/model/sparse_pomdp.hpp>
+#include <dtplan/solver/belief.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -148,5 +149,12 @@ class exhaustive_solver {
   const sparse_pomdp& m_;
   std::map<std::vector<long long>, real> memo_;
 };
+
+/// A sparse belief as a dense vector of length n (the exhaustive solver works on dense beliefs).
+inline std::vector<real> dense(const belief& b, std::size_t n) {
+  std::vector<real> d(n, 0.0);
+  for (auto [s, p] : b) d[s] = p;
+  return d;
+}
 
 }  // namespace dtplan::test

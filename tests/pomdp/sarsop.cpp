@@ -12,13 +12,7 @@
 
 using namespace dtplan;
 
-namespace {
-std::vector<real> dense(const belief& b, std::size_t n) {
-  std::vector<real> d(n, 0.0);
-  for (auto [s, p] : b) d[s] = p;
-  return d;
-}
-}  // namespace
+using test::dense;
 
 TEST_CASE("SARSOP on tiger brackets the exact value from exhaustive belief-space VI") {
   for (real g : {0.75, 0.95}) {
