@@ -37,8 +37,9 @@
 ///   grasp flag becomes b (in `graspable` mode: b where (c′, k′) can grasp, else 0).
 /// Terminal states are absorbing with reward 0: the catch (g = 1 and graspable, and not unsafe:
 /// a grasp through the human's arm is no catch), unsafe termination (the human arm within its
-/// radius of the robot), and the end of the trajectory
-/// (the last sample of a moving object). The reward of a step is the reward component
+/// radius of the robot: of the hand point, or of the robot's whole body in the cell when the
+/// human model can measure the controller's bodies, e.g. `forearm_cylinder` with the iCub
+/// Cartesian controller), and the end of the trajectory (the last sample of a moving object). The reward of a step is the reward component
 /// r(s, a, s′) taken in expectation: R(s, a) = Σ T(s′|s, a) r(s, a, s′).
 ///
 /// Complexity: construction O(|cells|·K) (per cell–sample flags and distances are computed
@@ -102,6 +103,13 @@ concept deterministic_grid_controller = requires(const Ctrl& c, std::size_t s, c
 };
 template <class X>
 concept self_validating = requires(const X& x) { x.validate(); };
+/// A human model that measures itself against the robot's whole body (one body per cell, from the
+/// controller), rather than against the hand point: see `forearm_cylinder`.
+template <class H, class Ctrl>
+concept body_measuring_human = requires(const H& h, const Ctrl& c, const point<3>& ball, real progress) {
+  { h.robot_bodies(c).size() } -> std::convertible_to<std::size_t>;
+  { h.body_distance(h.robot_bodies(c)[0], h.shape_at(ball, progress)) } -> std::convertible_to<real>;
+};
 }  // namespace detail
 
 template <TaskConfig C>
@@ -384,18 +392,34 @@ class mdp {
     const bool human = p_.human.enabled();
     if (human) human_distance_.assign(pairs, 0.0f);
     const real catch2 = p_.catching.distance * p_.catching.distance;
-    for (std::size_t k = 0; k < samples_; ++k) {
-      const real progress = samples_ > 1 ? static_cast<real>(k) / static_cast<real>(samples_ - 1) : 0.0;
+    for (std::size_t k = 0; k < samples_; ++k)
       for (std::size_t c = 0; c < cells_; ++c) {
-        const std::size_t pair = c + cells_ * k;
         real d2 = 0.0;
         for (std::size_t i = 0; i < 3; ++i) d2 += (hand_[c][i] - target_[k][i]) * (hand_[c][i] - target_[k][i]);
-        if (d2 <= catch2 * (1.0 + 1e-12)) flags_[pair] |= catchable_bit;
-        if (human) {
-          const real d = static_cast<real>(p_.human.distance(hand_[c], ball_[k], progress));
-          human_distance_[pair] = static_cast<float>(d);
-          if (d <= static_cast<real>(p_.human.radius())) flags_[pair] |= unsafe_bit;
+        if (d2 <= catch2 * (1.0 + 1e-12)) flags_[c + cells_ * k] |= catchable_bit;
+      }
+    if (human) {
+      const auto mark = [this](std::size_t pair, real d) {
+        human_distance_[pair] = static_cast<float>(d);
+        if (d <= static_cast<real>(p_.human.radius())) flags_[pair] |= unsafe_bit;
+      };
+      const auto progress_of = [this](std::size_t k) {
+        return samples_ > 1 ? static_cast<real>(k) / static_cast<real>(samples_ - 1) : 0.0;
+      };
+      if constexpr (detail::body_measuring_human<human_type, controller_type>) {
+        // The whole arm: one body per cell (its cached posture), one human pose per sample.
+        const auto bodies = p_.human.robot_bodies(p_.controller);
+        if (bodies.size() != cells_)
+          throw error({.message = "the human model's robot bodies do not match the workspace",
+                       .expected = std::to_string(cells_) + " bodies", .found = std::to_string(bodies.size())});
+        for (std::size_t k = 0; k < samples_; ++k) {
+          const auto arm = p_.human.shape_at(ball_[k], progress_of(k));
+          for (std::size_t c = 0; c < cells_; ++c) mark(c + cells_ * k, static_cast<real>(p_.human.body_distance(bodies[c], arm)));
         }
+      } else {
+        for (std::size_t k = 0; k < samples_; ++k)
+          for (std::size_t c = 0; c < cells_; ++c)
+            mark(c + cells_ * k, static_cast<real>(p_.human.distance(hand_[c], ball_[k], progress_of(k))));
       }
     }
     if (p_.grasp == grasp_states::all) {

@@ -16,14 +16,33 @@
 /// trajectory. The robot is unsafe when its smallest distance to the forearm axis is at most
 /// the arm radius (the paper's d_rh ≤ r_h).
 ///
-/// Complexity: O(1) per distance. Models `HumanModel`.
+/// With a Cartesian controller of the 10-link iCub arm (anything with `chain()` and a cached
+/// joint vector per cell, `joints(cell)`), the robot is its whole arm instead of the hand point:
+/// `mdp<Config>` asks for `robot_bodies(controller)` once (geometry's `icub_arm_shapes`: upper arm,
+/// forearm, palm at each cell's cached posture), `shape_at(ball, progress)` once per ball sample,
+/// and `body_distance(body, forearm)` once per (cell, sample) pair. The body's d_rh is measured
+/// from the robot's surface to the human forearm's axis: d_rh = min_distance(body, forearm
+/// cylinder) + r_h, so d_rh ≤ r_h exactly when the arm touches or enters the cylinder, the
+/// contact test of the continuous simulator (sim/, signed distance ≤ 0), and for a lone point
+/// d_rh is its distance to the axis, as in the point model.
+///
+/// Complexity: O(1) per point distance; at most three libccd-based distance queries per body.
+/// Models `HumanModel`.
 #include <dtplan/core/error.hpp>
+#include <dtplan/geometry/arm_shapes.hpp>
+#include <dtplan/geometry/distance.hpp>
+#include <dtplan/geometry/shape.hpp>
 #include <dtplan/space/box.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 namespace dtplan {
 
@@ -67,6 +86,63 @@ struct forearm_cylinder {
       d2 += c * c;
     }
     return std::sqrt(d2);
+  }
+
+  /// The forearm as a flat-ended cylinder: end `a` at the ball centre (the hand), `b` at the elbow.
+  [[nodiscard]] cylinder shape_at(const point<3>& ball, real progress) const noexcept {
+    const point<3> e = elbow(ball, progress);
+    return cylinder{.a = vec3(ball[0], ball[1], ball[2]), .b = vec3(e[0], e[1], e[2]), .radius = arm_radius};
+  }
+
+  /// The robot's body in every workspace cell of a Cartesian controller of the 10-link iCub arm:
+  /// the arm's shapes at the joint vector the controller caches for the cell (its reachability
+  /// table), in the controller's (root) frame.
+  template <class Ctrl>
+    requires(Ctrl::num_links == 10) && requires(const Ctrl& c, std::size_t cell) {
+      c.joints(cell);
+      c.chain();
+      { c.num_states() } -> std::convertible_to<std::size_t>;
+    }
+  [[nodiscard]] std::vector<std::array<shape, 3>> robot_bodies(const Ctrl& c) const {
+    std::vector<std::array<shape, 3>> out;
+    out.reserve(c.num_states());
+    for (std::size_t cell = 0; cell < c.num_states(); ++cell) out.push_back(icub_arm_shapes(c.chain(), c.joints(cell)));
+    return out;
+  }
+
+  /// d_rh of a robot body against the forearm: min over the body's shapes of the signed
+  /// distance (geometry's `distance`, as `min_distance` takes it) plus r_h. Shapes whose
+  /// bounding-sphere lower bound cannot beat the best distance so far are skipped (the minimum is
+  /// unchanged; most cells are far from the arm).
+  [[nodiscard]] real body_distance(const std::array<shape, 3>& body, const cylinder& forearm) const {
+    const vec3 axis = forearm.b - forearm.a;
+    const real axis2 = axis.squaredNorm();
+    std::array<real, 3> bound{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      vec3 c;
+      real r = 0.0;
+      if (const auto* cap = std::get_if<capsule>(&body[i])) {
+        c = 0.5 * (cap->a + cap->b);
+        r = 0.5 * (cap->b - cap->a).norm() + cap->radius;
+      } else if (const auto* box = std::get_if<oriented_box>(&body[i])) {
+        c = box->centre;
+        r = box->half_extents.norm();
+      } else {
+        bound[i] = -std::numeric_limits<real>::infinity();  // no bound: always measured
+        continue;
+      }
+      const real t = axis2 > 0.0 ? std::clamp((c - forearm.a).dot(axis) / axis2, 0.0, 1.0) : 0.0;
+      bound[i] = (forearm.a + t * axis - c).norm() - r - forearm.radius;
+    }
+    std::array<std::size_t, 3> order{0, 1, 2};
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return bound[x] < bound[y]; });
+    real best = std::numeric_limits<real>::infinity();
+    const shape human{forearm};
+    for (std::size_t i : order) {
+      if (bound[i] >= best) break;
+      best = std::min(best, ::dtplan::distance(body[i], human).distance);  // the free function, not the member
+    }
+    return best + forearm.radius;
   }
 
   /// Throws `error` for a non-positive length, a negative radius, φ outside [0, π] or a plane

@@ -9,8 +9,10 @@
 /// z_r ∈ [−0.0276, 0.0124] (in front of the robot at table height), still 14 · 14 · 3 = 588
 /// cells at 2 cm; the ball line runs from (−0.376, 0.10, −0.0676) along −y_r (world +x);
 /// up is +z_r. The counts are those of `paper_task` (10,584 states, 16 actions). The hand of
-/// the robot is the cell it is in (the controller reports the cell FK reaches), and the
-/// human arm is measured from that hand, as with the ideal controller.
+/// the robot is the cell it is in (the controller reports the cell FK reaches). The human arm is
+/// measured against the whole robot arm, not the hand point: `forearm_cylinder` takes the arm's
+/// shapes (upper arm, forearm, palm) at each cell's cached joint vector and the task is unsafe where
+/// geometry's signed distance to the forearm cylinder is ≤ 0 (computed once per cell and sample).
 #include <dtplan/controller/cartesian_controller.hpp>
 #include <dtplan/kinematics/icub_arm.hpp>
 #include <dtplan/kinematics/icub_frames.hpp>
