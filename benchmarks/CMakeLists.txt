@@ -13,3 +13,11 @@ foreach(source IN LISTS _suites)
   target_link_libraries(bench_${suite} PRIVATE dtplan::dtplan benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(bench_${suite} PRIVATE DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}")
 endforeach()
+
+# The MDP suite once more with OpenMP, for the parallel Jacobi sweep's speed-up (same source, same run order).
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  add_executable(bench_mdp_openmp ${CMAKE_CURRENT_SOURCE_DIR}/mdp.cpp)
+  target_link_libraries(bench_mdp_openmp PRIVATE dtplan::dtplan benchmark::benchmark benchmark::benchmark_main
+                                                 OpenMP::OpenMP_CXX)
+endif()

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -64,15 +65,21 @@ struct instance {
   double aitoolbox_vi_s;  // facts/aitoolbox.md (quiet machine where given, else the loaded-machine figure)
   bool large;
   sparse_mdp (*make)();
+  double aitoolbox_v0, aitoolbox_mean;  // AI-Toolbox's V[0] and mean V (its own stopping error: ~2e-5)
 };
 
 const instance instances[] = {
-    {"random_10584", 0.39, false, [] { return test::random_sparse_mdp(10584, 16, 8, 20240601); }},
-    {"random_100000", 5.16, false, [] { return test::random_sparse_mdp(100000, 16, 8, 20240601); }},
-    {"random_1000000", 138.2, true, [] { return test::random_sparse_mdp(1000000, 16, 8, 20240601); }},
-    {"gridrand_84x126", 0.031, false, [] { return test::gridrand_mdp(84, 126, 777); }},
-    {"gridrand_316x316", 0.34, false, [] { return test::gridrand_mdp(316, 316, 777); }},
-    {"gridrand_1000x1000", 8.05, true, [] { return test::gridrand_mdp(1000, 1000, 777); }},
+    {"random_10584", 0.39, false, [] { return test::random_sparse_mdp(10584, 16, 8, 20240601); }, 18.8368076546,
+     18.8885265793},
+    {"random_100000", 5.16, false, [] { return test::random_sparse_mdp(100000, 16, 8, 20240601); }, 18.8579786259,
+     18.8988491703},
+    {"random_1000000", 138.2, true, [] { return test::random_sparse_mdp(1000000, 16, 8, 20240601); }, 18.9175092199,
+     18.8962982360},
+    {"gridrand_84x126", 0.031, false, [] { return test::gridrand_mdp(84, 126, 777); }, 16.2278804812, 16.1071169837},
+    {"gridrand_316x316", 0.34, false, [] { return test::gridrand_mdp(316, 316, 777); }, 14.8142739770,
+     16.1449141136},
+    {"gridrand_1000x1000", 8.05, true, [] { return test::gridrand_mdp(1000, 1000, 777); }, 14.4154353238,
+     16.1367813227},
 };
 
 const sparse_mdp& model(int i) {
@@ -183,6 +190,12 @@ void bm_solve(benchmark::State& state) {
   state.counters["aitoolbox_s"] = instances[i].aitoolbox_vi_s;
   state.counters["speedup"] = instances[i].aitoolbox_vi_s / r.time_s;
   state.counters["mem_ratio"] = (csr + static_cast<double>(peak)) / (csr + 2.0 * n * sizeof(real));
+  // The answer against AI-Toolbox's on the same instance: both should be within ~2e-5 (its error).
+  double mean = 0.0;
+  for (const real v : r.values) mean += v;
+  mean /= n;
+  state.counters["dV0_vs_aitoolbox"] = std::abs(r.values.empty() ? 0.0 : r.values[0] - instances[i].aitoolbox_v0);
+  state.counters["dmean_vs_aitoolbox"] = std::abs(mean - instances[i].aitoolbox_mean);
   state.SetLabel(std::string(instances[i].name) + "/" + algorithm_names[alg]);
 }
 

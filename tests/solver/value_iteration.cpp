@@ -127,6 +127,23 @@ TEST_CASE("value iteration: Gauss–Seidel in a favourable order needs fewer swe
   CHECK(max_abs_diff(j.values, gs.values) <= 2e-8);
 }
 
+TEST_CASE("value iteration: Gauss–Seidel on a well-mixing model hands over to Jacobi's two-sided bounds") {
+  // Eight random successors per row: Jacobi's McQueen bound contracts far faster than γ per sweep, while
+  // Gauss–Seidel's one-sided bound cannot; the solver must notice and not sweep ten times longer.
+  const sparse_mdp m = test::random_sparse_mdp(2000, 4, 8, 7);
+  const auto jacobi = solve(value_iteration{.epsilon = 1e-6}, m);
+  const auto gs = solve(value_iteration{.epsilon = 1e-6, .order = sweep_order::gauss_seidel}, m);
+  REQUIRE(jacobi.status == solver_status::converged);
+  REQUIRE(gs.status == solver_status::converged);
+  CHECK(gs.iterations <= 2 * jacobi.iterations);
+  for (state_index s = 0; s < m.num_states(); ++s) CHECK(std::abs(gs.values[s] - jacobi.values[s]) <= 2e-6);
+  // A grid mixes slowly: there Gauss–Seidel keeps its advantage.
+  const sparse_mdp grid = test::gridrand_mdp(30, 40, 5);
+  const auto grid_jacobi = solve(value_iteration{.epsilon = 1e-6}, grid);
+  const auto grid_gs = solve(value_iteration{.epsilon = 1e-6, .order = sweep_order::gauss_seidel}, grid);
+  CHECK(grid_gs.iterations < grid_jacobi.iterations);
+}
+
 TEST_CASE("value iteration: tabular fast path and generic path agree on the same model") {
   const sparse_mdp m = test::random_sparse_mdp(300, 4, 5, 7);
   const implicit_view v{&m};

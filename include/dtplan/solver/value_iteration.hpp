@@ -25,9 +25,10 @@
 ///     V' + γ/(1−γ)·min(d_min, 0) ≤ V* ≤ V' + γ/(1−γ)·max(d_max, 0),
 /// by the same induction. The solver uses these after Gauss–Seidel sweeps (never McQueen's two-sided form).
 /// Because the span d_max − d_min of Gauss–Seidel changes often shrinks long before max(d, 0) does, the
-/// solver also interleaves Jacobi sweeps (when that span predicts success, and on a sparse schedule), and stops on their two-sided
-/// McQueen bounds when they are narrow enough (a sound rule for any V); when such a check is far narrower than
-/// the one-sided bound (a well-mixing model), it continues with Jacobi sweeps.
+/// solver also interleaves Jacobi sweeps (when that span predicts success, and on a sparse schedule), and
+/// stops on their two-sided McQueen bounds when they are narrow enough (a sound rule for any V); when such a check
+/// is far narrower than the one-sided bound, or its width contracts faster per sweep than the one-sided bound does
+/// (a well-mixing model), it continues with Jacobi sweeps.
 ///
 /// The returned policy π is the greedy action of the last sweep. With L_π V = V' (Jacobi) the same
 /// argument for the fixed-policy operator L_π gives V_π ≥ V' + γ/(1−γ) d_min, the lower end of the
@@ -93,20 +94,34 @@ struct sweep_stats {
   real d_max = -std::numeric_limits<real>::infinity();
 };
 
+/// States below which a Jacobi sweep stays on one thread: thread start-up costs more than it saves.
+inline constexpr std::size_t parallel_sweep_threshold = 50'000;
+
 /// One Jacobi sweep: next = L(current), greedy actions into `actions`. No allocation.
+/// Compiled with OpenMP (`-fopenmp`), sweeps over large models split the states across threads;
+/// each state's backup reads only `current`, so the result is identical to the serial sweep.
 template <Mdp M>
 sweep_stats jacobi_sweep(const bellman_operator<M>& op, const real* current, real* next, action_index* actions,
                          std::size_t n) {
-  sweep_stats st;
-  for (state_index s = 0; s < n; ++s) {
+  real d_min = std::numeric_limits<real>::infinity(), d_max = -std::numeric_limits<real>::infinity();
+  bool nan = false;
+  const auto count = static_cast<std::ptrdiff_t>(n);
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) reduction(min : d_min) reduction(max : d_max) reduction(|| : nan) \
+    if (n >= parallel_sweep_threshold)
+#endif
+  for (std::ptrdiff_t i = 0; i < count; ++i) {
+    const auto s = static_cast<state_index>(i);
     const backup_result b = op.backup(s, current);
     next[s] = b.value;
     actions[s] = b.action;
     const real d = b.value - current[s];
-    st.d_min = std::min(st.d_min, d);
-    st.d_max = std::max(st.d_max, d);
-    if (std::isnan(d)) st.d_min = st.d_max = d;
+    d_min = std::min(d_min, d);
+    d_max = std::max(d_max, d);
+    nan = nan || std::isnan(d);
   }
+  sweep_stats st{d_min, d_max};
+  if (nan) st.d_min = st.d_max = std::numeric_limits<real>::quiet_NaN();
   return st;
 }
 
@@ -201,8 +216,11 @@ template <Mdp M>
   std::optional<solver_status> status;
   real shift = 0.0;
   bool check = false;             // Gauss–Seidel: the next sweep is a Jacobi check sweep
+  int check_sweep = 0, check_length = 3;  // position of this sweep among `check_length` check sweeps
+  int checks_done = 0;
   std::size_t next_check = 0, check_gap = 1;
-  real last_one_sided = std::numeric_limits<real>::infinity();
+  real last_one_sided = std::numeric_limits<real>::infinity(), prev_one_sided = last_one_sided;
+  real first_check_width = std::numeric_limits<real>::infinity();
   while (!status) {
     detail::sweep_stats st;
     const bool two_sided = jacobi || check;
@@ -233,10 +251,29 @@ template <Mdp M>
       if (!jacobi) {
         // On a well-mixing model the Jacobi check's two-sided bound beats the one-sided Gauss–Seidel
         // bound by far: then Jacobi sweeps continue to the end.
-        if (check && half_width < 0.25 * last_one_sided) jacobi = true;
-        if (!check) last_one_sided = half_width;
-        if (check) next_check = out.iterations + check_gap, check_gap += (check_gap + 1) / 2;
-        check = !status && (0.5 * c * (st.d_max - st.d_min) <= cfg.epsilon || out.iterations >= next_check);
+        // The first checks are three Jacobi sweeps in a row: the first still sees the uneven updates of
+        // Gauss–Seidel, the next two measure how fast Jacobi's two-sided bound contracts. When it contracts
+        // faster per sweep than the one-sided bound of the last Gauss–Seidel sweeps, and is narrower than
+        // three more Gauss–Seidel sweeps at their rate would have made it, Jacobi continues.
+        if (check) {
+          if (check_sweep == 1 && half_width < 0.25 * last_one_sided) jacobi = true;
+          if (check_sweep == 3 && std::isfinite(prev_one_sided) && prev_one_sided > 0.0) {
+            const real rate_jacobi = half_width / first_check_width, rate_gs = last_one_sided / prev_one_sided;
+            if (rate_jacobi < rate_gs && half_width < last_one_sided * rate_gs * rate_gs * rate_gs) jacobi = true;
+          }
+          first_check_width = half_width;
+        } else {
+          prev_one_sided = last_one_sided;
+          last_one_sided = half_width;
+        }
+        if (check && check_sweep < check_length && !status) {
+          ++check_sweep;
+        } else {
+          if (check) next_check = out.iterations + check_gap, check_gap += (check_gap + 1) / 2, ++checks_done;
+          check_length = checks_done < 3 ? 3 : 1;
+          check = !status && (0.5 * c * (st.d_max - st.d_min) <= cfg.epsilon || out.iterations >= next_check);
+          check_sweep = check ? 1 : 0;
+        }
       }
     } else if (absorption->all_policies_proper()) {
       if (out.residual <= cfg.epsilon * 1e-3) status = solver_status::converged;  // certified below
