@@ -42,14 +42,15 @@ inline task_simulation_options simulation_options_for(const task_config& c, std:
 }
 
 /// Runs the simulation with the agent named "grid" (the model's ideal controller) or "icub"
-/// (the iCub arm through its Cartesian controller; the configuration's /controller/arm and version).
+/// (the iCub arm through its Cartesian controller, torso free as in the paper's system; the
+/// configuration's /controller/arm and version).
 template <class Task, class Policy>
 task_simulation_result run_simulation(const Task& task, const task_config& c, const std::string& agent, const Policy& policy,
                                  const task_simulation_options& o) {
   if (agent == "grid") return simulate(task, grid_agent{}, policy, o);
   if (agent == "icub") {
-    const icub_agent a(make_icub_arm({.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
-                                      .version = parse_icub_version(c.controller.version)}));
+    const icub_agent a = make_icub_agent(c.controller.arm == "right" ? arm_side::right : arm_side::left,
+                                         parse_icub_version(c.controller.version));
     return simulate(task, a, policy, o);
   }
   throw error({.message = "unknown agent", .expected = "grid or icub", .found = agent});

@@ -12,6 +12,14 @@
 ///
 /// Frames: the task lives in the iCub simulator's world frame (y up); the chain in the robot
 /// root frame; `sim_world_to_root()` maps one to the other (facts/icub.md §2.3).
+///
+/// The torso: iKin blocks the three torso links at 0 by default, and with them blocked the
+/// paper's workspace box is mostly out of the arm's reach (left arm v1, iKin's limits, IK with
+/// 20 restarts from the simulator's home posture: 468 of the 588 cell centres missed by more
+/// than 1 cm, median miss 7.7 cm, worst 23 cm at the box's far corner). The paper's system ran
+/// the arm with the torso enabled; `make_icub_agent` builds that chain, which reaches every
+/// cell centre within the IK tolerance (0.1 mm). iKin's extra shoulder constraints
+/// (`icub_arm_constraints`) are not imposed: the simulator's home posture already violates them.
 /// Complexity: one IK solve (≤ `ik.stop` iterations) per move, three distance queries per
 /// distance.
 #include <dtplan/geometry/arm_shapes.hpp>
@@ -87,5 +95,12 @@ class icub_agent {
   icub_arm::joint_vector home_;
   icub_agent_options options_;
 };
+
+/// The agent of the paper's simulated experiment: the iCub arm (`side`, hardware `version`) with
+/// the torso free, iKin's joint limits, starting from the iCub_SIM home posture.
+[[nodiscard]] inline icub_agent make_icub_agent(arm_side side = arm_side::left, double version = 1.0,
+                                                icub_agent_options options = {}) {
+  return icub_agent(make_icub_arm({.side = side, .version = version, .free_torso = true}), options);
+}
 
 }  // namespace dtplan
