@@ -1,25 +1,32 @@
 // dtplan catch CONFIG.json [--out DIR] [--json] [--episodes N] [--seed S] [--agent grid|icub]
 //              [--epsilon E] [--timeout S] [--precision P] [--steps K]
+//              [--repair-iterations N] [--no-repair] [--model-files all|none]
 //
 // The whole pipeline of the paper's Figure 3 for one catch-task configuration, in one process:
 //   generate  the composed task's tables (the Domain Generator), written as NAME.pomdp and
-//             NAME.pomdpx (an MDP with full observability, as the paper's DDL generator did);
+//             NAME.pomdpx (an MDP with full observability, as the paper's DDL generator did;
+//             --model-files none skips these two, which are ~100 MB for a noisy Figure 6 MDP);
 //   solve     MDP: value iteration (ε = 1e-6) -> NAME.policy.csv; POMDP: the SARSOP-like solver
 //             -> NAME.policy (APPL XML), its bounds against time -> NAME.bounds.csv;
 //   check     the DTMC the policy induces: P=? [ F "unsafe" ] (p_collision), P=? [ F "goal" ],
 //             P=? [ F<=k "unsafe" ] for k = 1..K (the paper's Figure 7a), exported as
 //             NAME.tra/.lab/.pm (PRISM) and NAME.drn (Storm); the DTMC's size counts the states
 //             reachable from the start (the paper's 140-state chain);
-//   unsafe?   when p_collision > ε: the most probable paths into "unsafe" (counterexample)
-//             -> NAME.counterexample.txt (repair and constrained synthesis join here once the
-//             library has them);
-//   simulate  the continuous-space Policy Simulator -> NAME.traces.csv;
+//   unsafe?   when p_collision > ε (default 0.05): the most probable paths into "unsafe"
+//             (counterexample) -> NAME.counterexample.txt; then repair or synthesise
+//             (catch_safety.hpp): the repair loop of verify/repair.hpp (at most
+//             --repair-iterations rounds, default 10), and if it stops above ε while a safe policy
+//             exists, constrained synthesis (verify/constrained.hpp); the final policy is checked
+//             again -> NAME.final.policy.csv; report keys "safety" (what was done),
+//             "p_collision_final", "safe_final", "final_policy"; --no-repair skips this;
+//   simulate  the continuous-space Policy Simulator runs the final policy -> NAME.traces.csv;
 //   report    NAME.json (and stdout with --json) with states, actions, observations,
 //             domain_time_s, policy_time_s, catch_rate, collision_rate, steps_to_catch_mean,
 //             steps_to_catch_median, p_collision, dtmc_states, dtmc_transitions, check_time_s.
 // POMDP configurations stop after solve: their policies act on beliefs (check and simulate
-// are null). Progress lines go to stderr. Exit status 0 (1 when the policy is unsafe beyond ε
-// and nothing repaired it), 2 on bad input.
+// are null). Progress lines go to stderr. Exit status 0 (1 when the final policy is unsafe
+// beyond ε: nothing repaired it, or no policy can meet ε), 2 on bad input.
+#include "catch_safety.hpp"
 #include "command.hpp"
 #include "simulate_common.hpp"
 
@@ -54,11 +61,11 @@ using namespace dtplan;
 namespace fs = std::filesystem;
 
 struct catch_request {
-  std::string config, out = "out", agent = "grid";
-  std::size_t episodes = 1000, steps = 30;
+  std::string config, out = "out", agent = "grid", model_files = "all";
+  std::size_t episodes = 1000, steps = 30, repair_iterations = 10;
   std::uint64_t seed = 1;
   double epsilon = 0.05, timeout_s = 60.0, precision = 1e-3;
-  bool json = false;
+  bool json = false, no_repair = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -159,10 +166,12 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
     write_drn(drn, chain);
   }
 
-  // ---- unsafe: counterexample
+  // ---- unsafe: counterexample, then repair or synthesis
   int status = cli::ok;
   report["epsilon"] = req.epsilon;
   report["safe"] = unsafe.value <= req.epsilon;
+  deterministic_policy final_policy = sol.policy;
+  std::string final_name = "planned";
   if (unsafe.value > req.epsilon) {
     stage("counterexample", "most probable paths into \"unsafe\"");
     char buf[64];
@@ -180,9 +189,58 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
     }
     report["counterexample"] = {{"paths", cx.paths.size()}, {"mass", cx.mass}, {"status", to_string(cx.status)},
                                 {"file", base.filename().string() + ".counterexample.txt"}};
-    report["repair"] = "not available in this build (verify/repair.hpp pending)";
     status = cli::property_violated;
+    if (req.no_repair) {
+      report["repair"] = "skipped (--no-repair)";
+    } else {
+      state_set unsafe_set(m.num_states());
+      for (state_index s = 0; s < m.num_states(); ++s)
+        if (task.is_unsafe(s)) unsafe_set.insert(s);
+      const cli::safety_outcome safe =
+          cli::make_safe(m, unsafe_set, sol.policy, unsafe.value,
+                         {.epsilon = req.epsilon, .max_iterations = req.repair_iterations, .discount = {},
+                          .max_paths = 10'000, .synthesise = true,
+                          .log = [](const std::string& line) { stage("repair", line); }});
+      nlohmann::json sj{{"step", cli::to_string(safe.step)}, {"p_collision_before", safe.p_before},
+                        {"p_collision_after", safe.p_after}, {"safe", safe.safe}, {"reason", safe.reason},
+                        {"repair_time_s", safe.repair_time_s}, {"synthesis_time_s", safe.synthesis_time_s}};
+      if (safe.repair) {
+        nlohmann::json rounds = nlohmann::json::array();
+        for (const repair_step& st : safe.repair->steps)
+          rounds.push_back({{"iteration", st.iteration}, {"action", st.action}, {"p_collision", st.risk},
+                            {"reward", st.reward}, {"removed_actions", st.removed_actions},
+                            {"changed_states", st.changed_states}, {"note", st.note}});
+        sj["repair"] = {{"status", to_string(safe.repair->status)}, {"rounds", rounds},
+                        {"best_achievable", safe.repair->best_achievable}, {"reason", safe.repair->reason}};
+      }
+      if (safe.synthesis) {
+        const constrained_result& c = *safe.synthesis;
+        sj["synthesis"] = {{"status", to_string(c.status)},        {"reward", c.reward},
+                           {"risk", c.risk},                      {"checked_risk", c.checked_risk},
+                           {"upper_bound", cli::number_or_null(c.upper_bound)}, {"min_risk", c.min_risk},
+                           {"mixing_probability", c.mixing_probability},
+                           {"note", "the optimum may randomise in one state; the executed policy is its "
+                                    "deterministic feasible bracket"}};
+      }
+      report["repair"] = sj["repair"].is_null() ? nlohmann::json(nullptr) : sj["repair"];
+      report["safety"] = sj;
+      if (safe.step == cli::safety_step::repaired || safe.step == cli::safety_step::synthesised) {
+        final_policy = safe.policy;
+        final_name = safe.step == cli::safety_step::repaired ? "repaired" : "synthesised";
+        auto csv = open_output(base.string() + ".final.policy.csv");
+        csv << "state,action\n";
+        for (state_index s = 0; s < m.num_states(); ++s)
+          csv << task.state_name(s) << ',' << task.action_name(final_policy[s]) << '\n';
+      }
+      if (safe.safe) status = cli::ok;
+      std::fprintf(stderr, "[catch] repair: %s, P(collision) %.6g -> %.6g (%s)\n", cli::to_string(safe.step),
+                   safe.p_before, safe.p_after, safe.reason.c_str());
+    }
   }
+  const real p_final = final_name == "planned" ? unsafe.value : report["safety"]["p_collision_after"].get<real>();
+  report["final_policy"] = final_name;
+  report["p_collision_final"] = p_final;
+  report["safe_final"] = p_final <= req.epsilon + 1e-9;
 
   // ---- simulate
   task_simulation_options o = cli::simulation_options_for(config);
@@ -190,13 +248,14 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   o.seed = req.seed;
   o.traces = 10;
   stage("simulate", std::to_string(o.episodes) + " episodes, " + req.agent + " agent, sigma " + std::to_string(o.sigma) + " m");
-  const task_simulation_result r = cli::run_simulation(task, config, req.agent, sol.policy, o);
+  const task_simulation_result r = cli::run_simulation(task, config, req.agent, final_policy, o);
   cli::write_traces(base.string() + ".traces.csv", r, task);
   const nlohmann::json sim = cli::simulation_json(r, o, req.agent);
   for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median"})
     report[key] = sim[key];
   report["simulation"] = sim;
-  const model_gap gap = compare_with_model(unsafe.value, r.collisions, r.episodes);
+  report["simulation"]["policy"] = final_name;
+  const model_gap gap = compare_with_model(p_final, r.collisions, r.episodes);
   report["model_agrees"] = gap.agrees;
   if (!gap.agrees) report["model_note"] = gap.note;
   std::fprintf(stderr, "[catch] simulate: catch rate %.4f, collision rate %.4f, steps to catch mean %.3f (%.3f s)\n",
@@ -207,17 +266,23 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
 int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& base, nlohmann::json& report) {
   stage("solve", "SARSOP-like point-based solver, precision " + std::to_string(req.precision) + ", timeout " +
                      std::to_string(req.timeout_s) + " s");
+  // Every trial's bounds go to NAME.bounds.csv (the solver's own progress reports, interval 0);
+  // the terminal gets a progress line at most every 0.2 s.
   auto bounds = open_output(base.string() + ".bounds.csv");
   bounds << "time_s,trials,lower,upper\n";
+  std::fprintf(stderr, "[catch] solve:%s\n", sarsop_progress_header().c_str());
+  double printed = -1.0;
   const point_based_result r =
-      solve(sarsop{.precision = req.precision, .timeout_s = req.timeout_s, .progress_interval_s = 0.2,
+      solve(sarsop{.precision = req.precision, .timeout_s = req.timeout_s, .progress_interval_s = 0.0,
                    .progress =
-                       [&bounds](const progress_report& q) {
+                       [&bounds, &printed](const progress_report& q) {
                          bounds << q.elapsed_s << ',' << q.iteration << ',' << q.lower << ',' << q.upper << '\n';
-                         std::fprintf(stderr, "[catch] solve:%s\n", sarsop_progress_line(q).c_str());
+                         if (printed < 0.0 || q.elapsed_s - printed >= 0.2) {
+                           printed = q.elapsed_s;
+                           std::fprintf(stderr, "[catch] solve:%s\n", sarsop_progress_line(q).c_str());
+                         }
                        }},
             p);
-  bounds << r.time_s << ',' << r.iterations << ',' << r.lower << ',' << r.upper << '\n';
   write_appl_policy(r.policy, fs::path(base.string() + ".policy"));
   report["policy_time_s"] = r.time_s;
   report["solver"] = {{"algorithm", "sarsop"}, {"status", std::string(to_string(r.status))}, {"lower", r.lower},
@@ -250,17 +315,23 @@ int run(const catch_request& req) {
     report["actions"] = tables.num_actions();
     report["transitions"] = tables.num_transitions();
     report["domain_time_s"] = domain_s;
-    stage("generate", "writing " + base.filename().string() + ".pomdp and .pomdpx");
+    const bool models = req.model_files == "all";
+    if (models) stage("generate", "writing " + base.filename().string() + ".pomdp and .pomdpx");
+    report["model_files"] = models;
     if constexpr (Pomdp<task_type>) {
       report["observations"] = tables.num_observations();
-      write_pomdp(tables, fs::path(base.string() + ".pomdp"));
-      write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      if (models) {
+        write_pomdp(tables, fs::path(base.string() + ".pomdp"));
+        write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      }
       status = run_pomdp(req, tables, base, report);
     } else {
-      const sparse_pomdp full = fully_observable(tables);
-      report["observations"] = full.num_observations();
-      write_pomdp(full, fs::path(base.string() + ".pomdp"));
-      write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      report["observations"] = tables.num_states();  // full observability: one observation per state
+      if (models) {
+        const sparse_pomdp full = fully_observable(tables);
+        write_pomdp(full, fs::path(base.string() + ".pomdp"));
+        write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
+      }
       status = run_mdp(req, config, task, tables, base, report);
     }
   });
@@ -301,6 +372,12 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--steps", r->steps, "Figure 7a: P(collision within k steps) for k = 1..K (default 30)");
        cmd->add_option("--timeout", r->timeout_s, "POMDP: solver time limit in seconds (default 60)");
        cmd->add_option("--precision", r->precision, "POMDP: target bound gap (default 1e-3)");
+       cmd->add_option("--repair-iterations", r->repair_iterations,
+                       "unsafe policy: rounds of the repair loop before constrained synthesis (default 10)");
+       cmd->add_flag("--no-repair", r->no_repair, "unsafe policy: report it (exit 1) without repair or synthesis");
+       cmd->add_option("--model-files", r->model_files,
+                       "all (default): write NAME.pomdp and NAME.pomdpx; none: skip them (large for noisy MDPs)")
+           ->check(CLI::IsMember({"all", "none"}));
        cmd->add_flag("--json", r->json, "print the report as JSON");
        cmd->callback([r] { dtplan::cli::set_exit_status(run(*r)); });
      }});
