@@ -2,7 +2,8 @@
 // 0.19-1.88 s per MDP row and 3.19 s for the static POMDP), and value iteration on an implicit
 // model of more than ten million states (no materialised tables).
 //
-//   bench_task --benchmark_filter=generate      # Figure 6 rows
+//   bench_task --benchmark_filter=generate      # Figure 6 rows (ideal controller, and each with the iCub
+//                                               # Cartesian controller: BM_generate_cartesian, IK tables included)
 //   bench_task --benchmark_filter=scale         # the 10-million-state implicit solve (~1 min)
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_task.hpp>
@@ -135,11 +136,33 @@ void BM_explicit_bytes_per_state(benchmark::State& state) {
 }
 BENCHMARK(BM_explicit_bytes_per_state)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond);
 
+/// A Figure 6 MDP row with `"controller": {"type": "cartesian"}`: everything the JSON path does,
+/// the iCub arm's reachability table and tabulated moves (IK solves) included, and with the human
+/// arm the per-(cell, sample) distances of the arm's shapes to the forearm cylinder.
+void generate_cartesian_row(benchmark::State& state, const std::string& name) {
+  dtplan::task_config c = dtplan::read_task_config(config_dir() / (name + ".json"));
+  c.controller.type = "cartesian";
+  std::size_t states = 0, transitions = 0;
+  for (auto _ : state) {
+    const auto m = dtplan::with_task_mdp(c, [](const auto& t) { return dtplan::materialise(t); });
+    states = m.num_states();
+    transitions = m.num_transitions();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["states"] = static_cast<double>(states);
+  state.counters["nonzeros"] = static_cast<double>(transitions);
+}
+
 const bool rows_registered = [] {
   for (const char* row : {"fig6_free_nonoise", "fig6_free_s1", "fig6_free_s2", "fig6_free_s3", "fig6_arm_s1",
                           "fig6_arm_s2", "fig6_arm_s3", "fig6_pomdp_static"})
     benchmark::RegisterBenchmark((std::string("BM_generate/") + row).c_str(),
                                  [name = std::string(row)](benchmark::State& s) { generate_row(s, name); })
+        ->Unit(benchmark::kMillisecond);
+  for (const char* row : {"fig6_free_nonoise", "fig6_free_s1", "fig6_free_s2", "fig6_free_s3", "fig6_arm_s1",
+                          "fig6_arm_s2", "fig6_arm_s3"})
+    benchmark::RegisterBenchmark((std::string("BM_generate_cartesian/") + row).c_str(),
+                                 [name = std::string(row)](benchmark::State& s) { generate_cartesian_row(s, name); })
         ->Unit(benchmark::kMillisecond);
   return true;
 }();
