@@ -4,11 +4,13 @@
 //   dtplan check MODEL.tra MODEL.lab 'PROPERTY' [--srew R.srew]... [--trew R.trew]... [--sta M.sta]
 //   dtplan check MODEL.drn 'PROPERTY'
 //   dtplan check --model M.mdp --policy P.csv 'PROPERTY' [--label NAME=S1,S2,...]... [--lab M.lab]
-//   common: [--precision E] [--exact] [--json] [--values OUT.csv] [--export BASE]
+//   common: [--precision E] [--min-precision E] [--exact] [--json] [--values OUT.csv] [--export BASE]
 //
 // The answer is given at the initial state (or distribution) with a sound error bound:
 // |value − exact| <= error_bound. Exit status: 0 when a P~p (or any Boolean) property holds in
-// the initial states, or for a query (P=?, R=?); 1 when it does not hold; 2 on bad input.
+// the initial states, or for a query (P=?, R=?); 1 when it does not hold; 2 on bad input;
+// 3 when it is undecided: a bound p lies within the error bound at an initial state even after
+// refining the precision down to --min-precision (default 1e-15); the midpoint's answer is printed.
 // `.gz` files are read through gzip (and X.tra is found as X.tra.gz).
 //
 // Policy files (--policy) are what `dtplan solve --policy` writes: a header line
@@ -29,6 +31,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -50,9 +53,12 @@ struct check_request {
   std::vector<std::string> positional;
   std::vector<std::string> srew, trew, labels;
   std::string sta, model, policy, lab, values, export_base;
-  std::optional<double> precision;
+  std::optional<double> precision, min_precision;
   bool exact = false, json = false;
 };
+
+// Beside cli::exit_status (0 ok, 1 violated, 2 bad input): the truth of P~p could not be proved either way.
+constexpr int exit_undecided = 3;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
@@ -178,6 +184,8 @@ int report(const check_request& req, const D& chain, const pctl::property& prope
     if (!r.is_query) {
       j["holds"] = r.holds;
       j["undecided_states"] = r.undecided_states;
+      j["undecided"] = r.undecided;
+      j["refined_precision"] = r.precision;
     }
     std::cout << j.dump(2) << '\n';
   } else {
@@ -185,10 +193,20 @@ int report(const check_request& req, const D& chain, const pctl::property& prope
     if (r.is_query)
       std::printf("%s = %.17g (error bound %.3g, %s, %zu iterations, %.6f s)\n", property.text.c_str(), r.value,
                   r.error_bound, to_string(r.status), r.iterations, r.time_s);
+    else if (r.undecided)
+      std::printf("%s: undecided in the initial state: the bound lies within [%.17g, %.17g] even at precision %.3g "
+                  "(the midpoint says %s; %s, %zu iterations, %.6f s)\n",
+                  property.text.c_str(), r.value - r.error_bound, r.value + r.error_bound, r.precision,
+                  r.holds ? "true" : "false", to_string(r.status), r.iterations, r.time_s);
     else
       std::printf("%s: %s in the initial state%s (%s, %zu iterations, %.6f s)\n", property.text.c_str(),
-                  r.holds ? "true" : "false", r.undecided_states ? " (decided by the midpoint in some states)" : "",
+                  r.holds ? "true" : "false", r.undecided_states ? " (decided by the midpoint in some other states)" : "",
                   to_string(r.status), r.iterations, r.time_s);
+  }
+  if (r.undecided) {
+    std::fprintf(stderr, "dtplan check: %s is undecided at the initial state (exit status %d)\n", property.text.c_str(),
+                 exit_undecided);
+    return exit_undecided;
   }
   return r.is_query || r.holds ? cli::ok : cli::property_violated;
 }
@@ -221,6 +239,10 @@ void export_chain(const std::string& base, const D& chain, std::span<const real>
 int run(const check_request& req) {
   verify_options options;
   if (req.precision) options.precision = *req.precision;
+  if (req.min_precision) options.min_precision = *req.min_precision;
+  if (!(options.min_precision > 0.0))
+    throw error({.message = "invalid --min-precision", .expected = "a positive number"});
+  options.min_precision = std::min(options.min_precision, options.precision);
   if (req.exact) options.method = solution_method::sparse_lu;
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -302,6 +324,8 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--label", req->labels, "with --model: define a label NAME=STATE,STATE,... (repeatable)");
        cmd->add_option("--lab", req->lab, "with --model: labels from a PRISM .lab file");
        cmd->add_option("--precision", req->precision, "guaranteed |value - exact| <= E (default 1e-6)");
+       cmd->add_option("--min-precision", req->min_precision,
+                       "refine an undecided P~p down to this precision (default 1e-15; = --precision: no refinement)");
        cmd->add_flag("--exact", req->exact, "solve with sparse LU (small models), with a certified bound");
        cmd->add_option("--values", req->values, "write state,value,lower,upper rows");
        cmd->add_option("--export", req->export_base, "write BASE.tra/.lab/.pm/.drn (and .srew) for PRISM and Storm");

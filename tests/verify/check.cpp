@@ -389,3 +389,76 @@ TEST_CASE("induce: a policy that does not fit the model is refused") {
   const deterministic_policy bad_action(std::vector<action_index>{0, 5, 0});
   CHECK_THROWS_WITH_AS((void)induce(m, bad_action), doctest::Contains("in state 1: expected an action below 2, found 5"), error);
 }
+
+TEST_CASE("check: a bound within the error bound is refined until decided, or reported undecided") {
+  // From 1 the walk reaches the top with 1/7 = 0.142857142857142857…; the component {1, 2} is cyclic,
+  // so the answer comes from interval iteration, not from an exact pass.
+  const sparse_dtmc d = walk(1);
+  const auto undecided_at_1 = [](const check_result& r) { return r.undecided && r.undecided_states >= 1; };
+  // 1/7 − p = 5.7e-11 and p − 1/7 = 4.3e-11: at the default precision 1e-6 the bound straddles p.
+  const check_result above = check(d, "P>=0.1428571428 [ F \"top\" ]");
+  CHECK(above.holds);
+  CHECK_FALSE(above.undecided);
+  CHECK(above.undecided_states == 0);
+  CHECK(above.precision <= 1e-10);  // refined
+  CHECK(above.precision >= 1e-15);
+  const check_result below = check(d, "P>=0.1428571429 [ F \"top\" ]");
+  CHECK_FALSE(below.holds);
+  CHECK_FALSE(below.undecided);
+  CHECK(check(d, "P<0.1428571429 [ F \"top\" ]").holds);
+  CHECK_FALSE(check(d, "P<=0.1428571428 [ F \"top\" ]").holds);
+  // Without refinement (min_precision = precision) the same property is undecided, decided by the midpoint.
+  const check_result plain = check(d, "P>=0.1428571428 [ F \"top\" ]", {.precision = 1e-6, .min_precision = 1e-6});
+  CHECK(undecided_at_1(plain));
+  CHECK(plain.precision == 1e-6);
+  CHECK(plain.lower[1] == plain.upper[1]);  // a Boolean formula's bounds are its truth values
+  // p = the double nearest 1/7: no precision a double can carry separates them, so the answer is
+  // "undecided" after refining down to the floor, with sound bounds around 1/7; it does not hang.
+  const std::string p = pctl::detail::number_text(1.0 / 7);
+  const check_result tie = check(d, "P>=" + p + " [ F \"top\" ]");
+  CHECK(undecided_at_1(tie));
+  CHECK(tie.precision == 1e-15);
+  const check_result value = check(d, "P=? [ F \"top\" ]", {.precision = tie.precision});
+  CHECK(value.lower[1] <= 1.0 / 7);
+  CHECK(value.upper[1] >= 1.0 / 7);
+  CHECK(value.upper[1] - value.lower[1] <= 2e-15);
+  // Three-valued Boolean connectives: an undecided operand decides nothing unless the other fixes
+  // the result (false ∧ ?, true ∨ ?).
+  CHECK(undecided_at_1(check(d, "!P>=" + p + " [ F \"top\" ]")));
+  CHECK(undecided_at_1(check(d, "P>=" + p + " [ F \"top\" ] & true")));
+  const check_result fixed_and = check(d, "P>=" + p + " [ F \"top\" ] & false");
+  CHECK_FALSE(fixed_and.undecided);
+  CHECK_FALSE(fixed_and.holds);
+  const check_result fixed_or = check(d, "P>=" + p + " [ F \"top\" ] | \"top\" | !\"top\"");
+  CHECK_FALSE(fixed_or.undecided);
+  CHECK(fixed_or.holds);
+  CHECK_FALSE(check(d, "\"top\" => P>=" + p + " [ F \"top\" ]").undecided);  // ¬top in state 1: true
+  // A value exactly at the bound on a cyclic chain: 0 ↔ 1 with 1/2, each to the goal with 1/4, value
+  // 1/2. The iteration's bounds close on 1/2 from both sides without proving either side: undecided.
+  sparse_dtmc_builder b(4);
+  b.add_transition(0, 1, 0.5).add_transition(0, 2, 0.25).add_transition(0, 3, 0.25);
+  b.add_transition(1, 0, 0.5).add_transition(1, 2, 0.25).add_transition(1, 3, 0.25);
+  b.add_transition(2, 2, 1.0).add_transition(3, 3, 1.0).add_label("goal", 2);
+  b.set_initial_distribution(sparse_distribution::point(0));
+  const sparse_dtmc half = std::move(b).build();
+  const check_result le = check(half, "P<=0.5 [ F \"goal\" ]");
+  CHECK(le.undecided);
+  CHECK(le.precision == 1e-15);
+  CHECK(check(half, "P<0.5 [ F \"goal\" ]").undecided);
+  const check_result q = check(half, "P=? [ F \"goal\" ]", {.precision = 1e-15});
+  CHECK(std::abs(q.value - 0.5) <= q.error_bound);
+  CHECK_FALSE(check(half, "P<=0.5000001 [ F \"goal\" ]").undecided);  // a little way off: decided
+}
+
+TEST_CASE("check: undecided reward bounds are refined too") {
+  // Expected steps from 1: E_1 = 12/7 = 1.71428571428571428…; the bounds are 8.6e-14 and 1.1e-13 away.
+  const sparse_dtmc d = walk(1);
+  const check_result r = check(d, "R<=1.7142857142858 [ F \"end\" ]");
+  CHECK(r.holds);
+  CHECK_FALSE(r.undecided);
+  CHECK(r.precision < 1e-12);
+  const check_result s = check(d, "R<=1.7142857142856 [ F \"end\" ]");
+  CHECK_FALSE(s.holds);
+  CHECK_FALSE(s.undecided);
+  CHECK(check(d, "R<=1.7142857142858 [ F \"end\" ]", {.min_precision = 1e-6}).undecided);
+}

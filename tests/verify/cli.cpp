@@ -1,4 +1,4 @@
-// `dtplan check` end to end: exit status (0 holds / query, 1 violated, 2 bad input) and the JSON
+// `dtplan check` end to end: exit status (0 holds / query, 1 violated, 2 bad input, 3 undecided) and the JSON
 // summary, on PRISM's dice export and on a model + policy from tests/data/verify.
 // Skipped when the dtplan tool has not been built next to the tests.
 #include "../support.hpp"
@@ -74,4 +74,41 @@ TEST_CASE("dtplan check --model --policy: the induced chain, deterministic and r
   CHECK(nlohmann::json::parse(steps.out)["value"].get<double>() == doctest::Approx(2.0).epsilon(1e-12));
   CHECK(run("check " + model + " 'P=? [ F \"collision\" ]'").status == 2);                       // no policy
   CHECK(run("check " + model + " --policy " + quoted(data / "task.mdp") + " 'P=? [ F \"goal\" ]'").status == 2);  // not a policy
+}
+
+TEST_CASE("dtplan check: a bound within the error bound is refined, or exits 3 (undecided)") {
+  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  // The symmetric walk on 0..3 (0 and 3 absorbing): from 1, P(F "top") = 1/3, solved by interval
+  // iteration (1 and 2 form a cycle).
+  const auto dir = std::filesystem::path(DTPLAN_TEST_BINARY_DIR) / "verify_undecided";
+  std::filesystem::create_directories(dir);
+  {
+    std::FILE* tra = std::fopen((dir / "walk.tra").c_str(), "w");
+    REQUIRE(tra != nullptr);
+    std::fputs("4 6\n0 0 1\n1 0 0.5\n1 2 0.5\n2 1 0.5\n2 3 0.5\n3 3 1\n", tra);
+    std::fclose(tra);
+    std::FILE* lab = std::fopen((dir / "walk.lab").c_str(), "w");
+    REQUIRE(lab != nullptr);
+    std::fputs("0=\"init\" 1=\"top\"\n1: 0\n3: 1\n", lab);
+    std::fclose(lab);
+  }
+  const std::string files = quoted(dir / "walk.tra") + " " + quoted(dir / "walk.lab");
+  // 1/3 − 0.3333333333 = 3.3e-11: undecided at 1e-6, decided by refinement.
+  const run_result refined = run("check " + files + " 'P>=0.3333333333 [ F \"top\" ]' --json");
+  CHECK(refined.status == 0);
+  const auto j = nlohmann::json::parse(refined.out);
+  CHECK(j["holds"] == true);
+  CHECK(j["undecided"] == false);
+  CHECK(j["refined_precision"].get<double>() <= 1e-10);
+  CHECK(run("check " + files + " 'P<0.3333333333 [ F \"top\" ]'").status == 1);
+  // Refinement turned off: undecided, exit status 3, and the JSON says so.
+  const run_result plain = run("check " + files + " 'P>=0.3333333333 [ F \"top\" ]' --min-precision 1e-6 --json");
+  CHECK(plain.status == 3);
+  const auto k = nlohmann::json::parse(plain.out);
+  CHECK(k["undecided"] == true);
+  CHECK(k["undecided_states"].get<int>() >= 1);
+  const run_result text = run("check " + files + " 'P>=0.3333333333 [ F \"top\" ]' --min-precision 1e-6");
+  CHECK(text.status == 3);
+  CHECK(text.out.find("undecided") != std::string::npos);
+  CHECK(run("check " + files + " 'P>=0.3 [ F \"top\" ]' --min-precision 0").status == 2);
 }

@@ -74,6 +74,10 @@ struct verify_options {
   real precision = 1e-6;                 ///< bound on |reported − exact| at every state (absolute)
   solution_method method = solution_method::interval_iteration;
   std::size_t max_iterations = 10'000'000;  ///< per component; reaching it sets status iteration_limit
+  /// A bound p of `P~p` / `R~r` inside a state's [lower, upper] (undecided): the quantity is solved
+  /// again with the precision divided by 1000, down to `min_precision`; states still undecided then
+  /// are reported (`check_result::undecided`). Set equal to `precision` to turn refinement off.
+  real min_precision = 1e-15;
   /// Reward structures for `R{"name"}` / `R{i}` / `R` (the first). Empty: the chain's own state rewards
   /// (and its transition rewards when it has them), whatever the name.
   std::span<const reward_structure> rewards = {};
@@ -102,7 +106,11 @@ struct check_result {
   real value = 0.0;                ///< at the initial distribution
   real error_bound = 0.0;          ///< |value − exact| ≤ error_bound at the initial distribution
   bool holds = false;              ///< the formula holds in every initial state
-  std::size_t undecided_states = 0;  ///< states where a bound p lies within [lower, upper] (decided by the midpoint)
+  std::size_t undecided_states = 0;  ///< states where a bound p lies within [lower, upper] after refinement (decided by the midpoint)
+  /// The formula's truth in some initial state is not proved: a bound lies within the error bound there
+  /// even at `min_precision` (`holds` is then the midpoint's answer). Queries: always false.
+  bool undecided = false;
+  real precision = 0.0;            ///< the precision finally used (tighter than asked after refinement)
   check_status status = check_status::exact;
   std::size_t iterations = 0;      ///< sweeps or matrix–vector products, in all
   std::size_t num_states = 0;
@@ -130,7 +138,7 @@ class checker {
   using graph_type = std::conditional_t<segmented_graph<D>, D, dtmc_graph<D>>;
 
   checker(const D& dtmc, const verify_options& options)
-      : dtmc_(dtmc), view_(dtmc), options_(options), n_(dtmc.num_states()) {
+      : dtmc_(dtmc), view_(dtmc), options_(options), n_(dtmc.num_states()), precision_(options.precision) {
     if (!(options.precision > 0.0)) throw error({.message = "the precision must be positive", .found = number_text(options.precision)});
   }
 
@@ -144,7 +152,10 @@ class checker {
     if (r.is_query) {
       v = quantity(f);
     } else {
-      r.satisfied = satisfy(f);
+      truth t = satisfy3(f);
+      r.satisfied = std::move(t.yes);
+      for (auto [s, p] : dtmc_.initial_distribution())
+        if (p > 0.0 && t.unknown.contains(s)) r.undecided = true;
       v.lo.resize(n_);
       for (std::size_t s = 0; s < n_; ++s) v.lo[s] = r.satisfied.contains(s) ? 1.0 : 0.0;
       v.hi = v.lo;
@@ -162,6 +173,7 @@ class checker {
     r.lower = std::move(v.lo);
     r.upper = std::move(v.hi);
     r.undecided_states = undecided_;
+    r.precision = precision_;
     r.status = status_;
     r.iterations = iterations_;
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -195,10 +207,18 @@ class checker {
   }
 
   // ---- state formulas ----
-  state_set satisfy(const pctl::state_formula& f) {
+  /// Three-valued truth: `yes` as decided (by the midpoint where the bounds do not decide), and the
+  /// states where that decision is not proved.
+  struct truth {
+    state_set yes, unknown;
+  };
+  state_set satisfy(const pctl::state_formula& f) { return satisfy3(f).yes; }
+
+  truth satisfy3(const pctl::state_formula& f) {
     using k = pctl::state_formula::kind;
+    const state_set none(n_);
     switch (f.op) {
-      case k::constant: return state_set(n_, f.value);
+      case k::constant: return {state_set(n_, f.value), none};
       case k::label:
         if (!dtmc_.has_label(f.name)) {
           try {
@@ -208,32 +228,65 @@ class checker {
                          .expected = e.expected(), .hint = "labels come from the .lab file or the model's predicates"});
           }
         }
-        return dtmc_.label(f.name);
-      case k::negation: return satisfy(*f.left).complement();
-      case k::conjunction: return satisfy(*f.left) & satisfy(*f.right);
-      case k::disjunction: return satisfy(*f.left) | satisfy(*f.right);
-      case k::implication: return satisfy(*f.left).complement() | satisfy(*f.right);
+        return {dtmc_.label(f.name), none};
+      case k::negation: {
+        truth a = satisfy3(*f.left);
+        return {a.yes.complement(), std::move(a.unknown)};
+      }
+      case k::conjunction: return combine(satisfy3(*f.left), satisfy3(*f.right), false, false);
+      case k::disjunction: return combine(satisfy3(*f.left), satisfy3(*f.right), true, false);
+      case k::implication: return combine(satisfy3(*f.left), satisfy3(*f.right), true, true);
       case k::equivalence: {
-        const state_set a = satisfy(*f.left), b = satisfy(*f.right);
-        return (a & b) | (a.complement() & b.complement());
+        const truth a = satisfy3(*f.left), b = satisfy3(*f.right);
+        return {(a.yes & b.yes) | (a.yes.complement() & b.yes.complement()), a.unknown | b.unknown};
       }
       case k::probability:
       case k::reward: {
-        const interval_values v = quantity(f);
-        state_set out(n_);
+        // Refine while some state's bounds straddle the bound and the precision may still shrink.
+        interval_values v;
+        const std::size_t undecided_before = undecided_;  // nested formulas count once
+        for (;;) {
+          undecided_ = undecided_before;
+          v = quantity(f);
+          bool straddles = false;
+          for (std::size_t s = 0; s < n_ && !straddles; ++s)
+            straddles = compare(v.lo[s], f.cmp, f.bound) != compare(v.hi[s], f.cmp, f.bound);
+          if (!straddles || precision_ <= options_.min_precision) break;
+          precision_ = std::max(precision_ / 1000, options_.min_precision);
+        }
+        truth out{state_set(n_), state_set(n_)};
         for (std::size_t s = 0; s < n_; ++s) {
           const bool lo_holds = compare(v.lo[s], f.cmp, f.bound), hi_holds = compare(v.hi[s], f.cmp, f.bound);
           bool holds = lo_holds;
           if (lo_holds != hi_holds) {
             ++undecided_;
+            out.unknown.insert(s);
             holds = compare(midpoint(v.lo[s], v.hi[s]), f.cmp, f.bound);
           }
-          if (holds) out.insert(s);
+          if (holds) out.yes.insert(s);
         }
         return out;
       }
     }
-    return state_set(n_);
+    return {none, none};
+  }
+  /// a ∧ b (or a ∨ b; with `negate_left`, ¬a ∨ b) in three values: a state is proved when the
+  /// decided operands already fix the result.
+  truth combine(truth a, const truth& b, bool disjunction, bool negate_left) {
+    if (negate_left) a.yes = a.yes.complement();
+    const state_set a_true = state_set(a.yes).subtract(a.unknown), b_true = state_set(b.yes).subtract(b.unknown);
+    const state_set a_false = a.yes.complement().subtract(a.unknown), b_false = b.yes.complement().subtract(b.unknown);
+    truth out;
+    state_set proved;
+    if (disjunction) {
+      out.yes = a.yes | b.yes;
+      proved = a_true | b_true | (a_false & b_false);
+    } else {
+      out.yes = a.yes & b.yes;
+      proved = a_false | b_false | (a_true & b_true);
+    }
+    out.unknown = proved.complement();
+    return out;
   }
   static bool compare(real x, pctl::comparison c, real bound) {
     switch (c) {
@@ -448,13 +501,14 @@ class checker {
     }
     note(check_status::converged);
     for (std::size_t i = first; i < last; ++i) lo[i] = 0.0, hi[i] = 1.0;
-    const real target = 2 * options_.precision;
+    const real target = 2 * precision_;
     for (std::size_t it = 0;; ++it) {
       if (it >= options_.max_iterations) {
         note(check_status::iteration_limit);
         return;
       }
       real width = 0.0;
+      bool moved = false;
       for (std::size_t i = first; i < last; ++i) {
         real l = m.b[i], h = m.b[i];
         for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
@@ -462,12 +516,17 @@ class checker {
           h += m.values[e] * hi[m.columns[e]];
         }
         // Gauss–Seidel in place; both sequences stay sound bounds (monotone operator, sound start).
-        lo[i] = std::max(lo[i], l);
-        hi[i] = std::min(hi[i], h);
+        if (l > lo[i]) lo[i] = l, moved = true;
+        if (h < hi[i]) hi[i] = h, moved = true;
         width = std::max(width, hi[i] - lo[i]);
       }
       ++iterations_;
       if (width <= target) return;
+      // Both sequences stuck in floating point (a precision near rounding): more sweeps change nothing.
+      if (!moved) {
+        note(check_status::iteration_limit);
+        return;
+      }
     }
   }
 
@@ -616,7 +675,7 @@ class checker {
       b_hi[i - first] = h;
     }
     std::vector<real> x_lo(size, 0.0), x_hi(size, 0.0), y(size, 1.0), n_lo(size), n_hi(size), n_y(size);
-    const real target = 2 * options_.precision;
+    const real target = 2 * precision_;
     for (std::size_t it = 0;; ++it) {
       if (it >= options_.max_iterations) {
         note(check_status::iteration_limit);
@@ -654,7 +713,10 @@ class checker {
       real width = 0.0;
       for (std::size_t i = 0; i < size; ++i)
         width = std::max(width, (x_hi[i] + y[i] * max_ratio) - (x_lo[i] + y[i] * min_ratio));
-      if (width <= target) {
+      // Stuck in floating point (a precision near rounding): the bounds are as tight as they get.
+      const bool stuck = x_lo == n_lo && x_hi == n_hi && y == n_y;
+      if (width <= target || stuck) {
+        if (stuck) note(check_status::iteration_limit);
         for (std::size_t i = 0; i < size; ++i) {
           lo[first + i] = x_lo[i] + y[i] * min_ratio;
           hi[first + i] = x_hi[i] + y[i] * max_ratio;
@@ -727,6 +789,7 @@ class checker {
   check_status status_ = check_status::exact;
   std::size_t iterations_ = 0;
   std::size_t undecided_ = 0;
+  real precision_;  ///< options_.precision, tightened by refinement
 };
 
 }  // namespace detail
