@@ -1,14 +1,16 @@
 #!/usr/bin/python3
-"""The POMDP solver's bounds against time, from the NAME.bounds.csv `dtplan catch` writes.
+"""The POMDP solver's bounds on the value of the start belief against time.
 
-usage: /usr/bin/python3 scripts/plot_pomdp_bounds.py BOUNDS.csv OUT_BASE [--paper-seconds S]
+usage: /usr/bin/python3 scripts/plot_pomdp_bounds.py OUT_BASE BOUNDS.csv [BOUNDS.csv ...]
 
-Plots the lower and upper bounds on the value of the start belief against wall-clock time
-(log scale) and, with --paper-seconds, marks the time the paper's APPL run took.
-Writes OUT_BASE.png and OUT_BASE.svg.
+Each BOUNDS.csv (columns time_s, trials, lower, upper: one row per trial of the SARSOP-like
+solver, as `paper_tables` and `dtplan catch` write them) becomes one panel: the lower bound
+L(b0) and the upper bound U(b0) against wall-clock time (log scale), the gap shaded, and the
+number of trials on the top axis. Writes OUT_BASE.png and OUT_BASE.svg.
 """
 import csv
 import math
+import os
 import sys
 
 import matplotlib
@@ -16,40 +18,62 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+TITLES = {
+    "fig6_pomdp_static": "static-ball catch POMDP (404 states, 404 observations)",
+    "tiger": "Tiger (2 states)",
+}
+
+
+def read(path):
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            t, k, lo, up = float(r["time_s"]), int(r["trials"]), float(r["lower"]), float(r["upper"])
+            if math.isfinite(lo) and math.isfinite(up):
+                rows.append((t, k, lo, up))
+    return rows
+
 
 def main(argv):
     if len(argv) < 3:
         print(__doc__, file=sys.stderr)
         return 2
-    rows = []
-    with open(argv[1], newline="") as f:
-        for r in csv.DictReader(f):
-            t, lo, up = float(r["time_s"]), float(r["lower"]), float(r["upper"])
-            if math.isfinite(lo) and math.isfinite(up):
-                rows.append((max(t, 1e-4), lo, up))
-    if not rows:
-        print("no finite bounds in " + argv[1], file=sys.stderr)
+    out, files = argv[1], argv[2:]
+    data = [(f, read(f)) for f in files]
+    data = [(f, rows) for f, rows in data if rows]
+    if not data:
+        print("no finite bounds in " + ", ".join(files), file=sys.stderr)
         return 1
-    fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    t = [r[0] for r in rows]
-    ax.step(t, [r[2] for r in rows], where="post", color="tab:red", label="upper bound U(b0)")
-    ax.step(t, [r[1] for r in rows], where="post", color="tab:blue", label="lower bound L(b0)")
-    ax.fill_between(t, [r[1] for r in rows], [r[2] for r in rows], step="post", color="grey", alpha=0.2, label="gap")
-    if "--paper-seconds" in argv:
-        s = float(argv[argv.index("--paper-seconds") + 1])
-        ax.axvline(s, color="k", ls="--", lw=1)
-        ax.annotate(f"paper's APPL run: {s:g} s", (s, rows[-1][1]), textcoords="offset points", xytext=(-150, 10),
-                    fontsize=8)
-    ax.set_xscale("log")
-    ax.set_xlabel("wall-clock time (s, log scale)")
-    ax.set_ylabel("value of the start belief (discounted reward)")
-    ax.set_title(f"SARSOP-like solver on the static-ball POMDP: final gap {rows[-1][2] - rows[-1][1]:.3g}")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend()
+    fig, axes = plt.subplots(1, len(data), figsize=(6.4 * len(data), 4.6), squeeze=False)
+    for ax, (path, rows) in zip(axes[0], data):
+        t0 = min(r[0] for r in rows if r[0] > 0) if any(r[0] > 0 for r in rows) else 1e-6
+        floor = t0 / 2  # the first report (initial bounds) can be at t = 0: put it at half the next time
+        t = [max(r[0], floor) for r in rows]
+        lo = [r[2] for r in rows]
+        up = [r[3] for r in rows]
+        ax.step(t, up, where="post", color="tab:red", label="upper bound U(b0)")
+        ax.step(t, lo, where="post", color="tab:blue", label="lower bound L(b0)")
+        ax.fill_between(t, lo, up, step="post", color="grey", alpha=0.2, label="gap U - L")
+        ax.set_xscale("log")
+        ax.set_xlabel("wall-clock time since the solver started (s, log scale)")
+        ax.set_ylabel("value of the start belief b0 (expected discounted reward)")
+        stem = os.path.basename(path).replace(".bounds.csv", "")
+        gap = up[-1] - lo[-1]
+        ax.set_title(f"{TITLES.get(stem, stem)}\n{rows[-1][1]} trials, {rows[-1][0]:.3g} s: "
+                     f"L = {lo[-1]:.5g}, U = {up[-1]:.5g}, gap {gap:.2g}", fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(loc="lower right", fontsize=9)
+        # The trial count on a secondary axis: trials against the same time axis.
+        top = ax.twinx()
+        top.plot(t, [r[1] for r in rows], ":", color="tab:green", lw=1.2, label="trials (right axis)")
+        top.set_ylabel("trials done", color="tab:green")
+        top.tick_params(axis="y", colors="tab:green")
+        top.legend(loc="center right", fontsize=9)
+    fig.suptitle("SARSOP-like point-based solver: bounds on V*(b0) against time, as it ran")
     fig.tight_layout()
-    fig.savefig(argv[2] + ".png", dpi=120)
-    fig.savefig(argv[2] + ".svg")
-    print(f"written {argv[2]}.png, {argv[2]}.svg")
+    fig.savefig(out + ".png", dpi=120)
+    fig.savefig(out + ".svg")
+    print(f"written {out}.png, {out}.svg")
     return 0
 
 

@@ -67,15 +67,19 @@ def main(argv):
                 ax.plot(hx[0], hy[0], "k*", ms=11, label="hand start")
                 for k, r in enumerate(rows):
                     ex, ey = num(r["elbow_" + "xyz"[i]]), num(r["elbow_" + "xyz"[j]])
-                    if math.isnan(ex) or k % 2:
+                    last_step = k == len(rows) - 1
+                    if math.isnan(ex) or (k % 2 and not last_step):
                         continue
-                    ax.plot([bx[k], ex], [by[k], ey], "-", color="tab:green", lw=6, alpha=0.3,
-                            solid_capstyle="butt", label="human forearm (every 2nd step)" if k == 0 else None)
+                    ax.plot([bx[k], ex], [by[k], ey], "-", color="tab:olive" if last_step else "tab:green", lw=6,
+                            alpha=0.6 if last_step else 0.3, solid_capstyle="butt",
+                            label="human forearm at the last step" if last_step
+                            else ("human forearm (every 2nd step)" if k == 0 else None))
                 last = rows[-1]
                 d = num(last["human_distance"])
                 outcome = "grasp on" if last["grasp"] == "1" else "open hand"
                 ax.annotate(f"end: step {last['step']}, {outcome}" + ("" if math.isinf(d) else f", d_rh = {d:.3f} m"),
-                            (hx[-1], hy[-1]), textcoords="offset points", xytext=(5, 8), fontsize=8)
+                            (hx[-1], hy[-1]), textcoords="offset points", xytext=(5, 8), fontsize=8,
+                            bbox=dict(boxstyle="round", fc="white", alpha=0.8))
         ax.set_title(title)
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
@@ -83,7 +87,9 @@ def main(argv):
         ax.grid(alpha=0.3)
     axes[0].legend(loc="best", fontsize=8)
     name = config.get("name", config_path)
-    fig.suptitle(f"{name}: {len(keys)} simulated episode(s), the first in full colour")
+    agent = "iCub arm (IK; d_rh: signed distance from the whole arm to the forearm)" if "q0" in episodes[keys[0]][0] \
+        else "grid agent (hand point)"
+    fig.suptitle(f"{name}: {len(keys)} simulated episode(s), the first in full colour; {agent}")
     fig.tight_layout()
     fig.savefig(out + ".png", dpi=120)
     fig.savefig(out + ".svg")
