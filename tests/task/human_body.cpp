@@ -4,12 +4,14 @@
 #include <dtplan/geometry/arm_shapes.hpp>
 #include <dtplan/geometry/min_distance.hpp>
 #include <dtplan/problems/icub_task.hpp>
+#include <dtplan/solver/value_iteration.hpp>
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <numbers>
 #include <span>
+#include <string>
 
 using namespace dtplan;
 
@@ -52,6 +54,17 @@ TEST_CASE("icub task with the human arm: unsafe is min_distance(arm shapes, fore
                  << " with the hand point; " << arm_only << " unsafe only through the arm");
   CHECK(unsafe > 0);
   CHECK(arm_only > 0);  // the arm's links and palm reach the human where the hand point does not
+  // The optimal policy keeps the whole arm clear: its path from the start never enters an unsafe state.
+  const auto r = solve(value_iteration{.epsilon = 1e-8}, m);
+  REQUIRE(r.status == solver_status::converged);
+  state_index s = m.initial_state();
+  int steps = 0;
+  while (!m.is_terminal(s) && steps < 20) {
+    s = m.transition(s, r.policy[s]).index(0);
+    ++steps;
+  }
+  MESSAGE("optimal path: " << steps << " steps, " << std::string(m.is_goal(s) ? "catch" : m.is_unsafe(s) ? "unsafe" : "no catch"));
+  CHECK_FALSE(m.is_unsafe(s));
 }
 
 TEST_CASE("forearm_cylinder::body_distance: a human forearm across the robot's forearm link, far from the hand") {

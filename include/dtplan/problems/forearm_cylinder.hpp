@@ -42,6 +42,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dtplan {
@@ -125,8 +126,14 @@ struct forearm_cylinder {
         c = 0.5 * (cap->a + cap->b);
         r = 0.5 * (cap->b - cap->a).norm() + cap->radius;
       } else if (const auto* box = std::get_if<oriented_box>(&body[i])) {
-        c = box->centre;
-        r = box->half_extents.norm();
+        // The capsule around the box's longest axis contains it: a tighter bound than its sphere.
+        Eigen::Index k = 0;
+        const real longest = box->half_extents.maxCoeff(&k);
+        const vec3 half = longest * box->rotation.col(k);
+        const real rest = std::sqrt(std::max(0.0, box->half_extents.squaredNorm() - longest * longest));
+        bound[i] = segment_distance(box->centre - half, box->centre + half, forearm.a, forearm.b).first - rest -
+                   forearm.radius;
+        continue;
       } else {
         bound[i] = -std::numeric_limits<real>::infinity();  // no bound: always measured
         continue;
@@ -140,9 +147,48 @@ struct forearm_cylinder {
     const shape human{forearm};
     for (std::size_t i : order) {
       if (bound[i] >= best) break;
+      if (const auto* cap = std::get_if<capsule>(&body[i])) {
+        // Closed form where it is exact: the closest axis point strictly inside the forearm's axis
+        // and the shapes apart, so the nearest point of the cylinder is on its side.
+        const auto [d, t] = segment_distance(cap->a, cap->b, forearm.a, forearm.b);
+        if (t > 0.0 && t < 1.0 && d - forearm.radius - cap->radius > 0.0) {
+          best = std::min(best, d - forearm.radius - cap->radius);
+          continue;
+        }
+      }
       best = std::min(best, ::dtplan::distance(body[i], human).distance);  // the free function, not the member
     }
     return best + forearm.radius;
+  }
+
+  /// The distance between segments [p0, p1] and [q0, q1], and the parameter t ∈ [0, 1] of the
+  /// closest point q0 + t (q1 − q0) on the second (closest points of two segments, clamped).
+  [[nodiscard]] static std::pair<real, real> segment_distance(const vec3& p0, const vec3& p1, const vec3& q0,
+                                                              const vec3& q1) noexcept {
+    const vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const real a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+    real s = 0.0, t = 0.0;
+    if (a <= 1e-30 && e <= 1e-30) return {r.norm(), 0.0};
+    if (a <= 1e-30) {
+      t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+      const real c = d1.dot(r);
+      if (e <= 1e-30) {
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else {
+        const real b = d1.dot(d2), denom = a * e - b * b;
+        s = denom > 1e-30 * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+        t = (b * s + f) / e;
+        if (t < 0.0) {
+          t = 0.0;
+          s = std::clamp(-c / a, 0.0, 1.0);
+        } else if (t > 1.0) {
+          t = 1.0;
+          s = std::clamp((b - c) / a, 0.0, 1.0);
+        }
+      }
+    }
+    return {(p0 + s * d1 - (q0 + t * d2)).norm(), t};
   }
 
   /// Throws `error` for a non-positive length, a negative radius, φ outside [0, π] or a plane
