@@ -7,7 +7,8 @@
 // pbvi: point-based value iteration; qmdp / fib: the Q-table bounds, written as one alpha vector
 // per action (their `lower` is the blind-policy bound, a value some simple policy achieves).
 // --progress prints SARSOP-style lines on stderr about once a second. An undiscounted model
-// (discount 1) is refused with the reason, unless --discount gives one below 1.
+// (discount 1) is solved by sarsop when an absorbing goal makes its total reward finite, and is
+// otherwise refused with the reason (and by the other algorithms), unless --discount gives one below 1.
 #include "command.hpp"
 #include "solve_request.hpp"
 
@@ -58,7 +59,8 @@ int solve_pomdp(const solve_request& req) {
   const double timeout = req.timeout_s.value_or(std::numeric_limits<double>::infinity());
   if (!(timeout > 0.0))
     throw error({.message = "invalid --timeout", .expected = "a positive number of seconds", .found = std::to_string(timeout)});
-  require_discounted(m, algorithm);
+  // SARSOP solves undiscounted models with an absorbing goal and refuses the others itself.
+  if (algorithm != "sarsop") require_discounted(m, algorithm);
 
   progress_callback progress;
   if (req.progress) {

@@ -21,3 +21,4 @@
 #include <dtplan/solver/pomdp_evaluation.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
+#include <dtplan/solver/undiscounted_pomdp.hpp>

@@ -14,8 +14,12 @@
 ///   levels L′, U′ propagated down the path (predicted value V̂ = U(b): no binning
 ///   predictor). ε is `trial_improvement` × the current gap at b0 (as in APPL/ZMDP).
 /// - Backups of both bounds at every node of the path, deepest first.
-/// - Pruning: alpha vectors that are not the best at any sampled belief are removed
-///   when Γ has grown by `prune_growth`; dominated sawtooth points likewise.
+/// - Pruning: alpha vectors that are not the best at any sampled belief (with `delta` > 0: that are
+///   δ-dominated at every sampled belief) are removed when Γ has grown by `prune_growth`; dominated
+///   sawtooth points likewise.
+/// - Undiscounted models (γ = 1) with an absorbing goal start from the bounds of
+///   `undiscounted_pomdp.hpp` (blind policies that absorb, FIB iterated down from the MDP's V*);
+///   the others are refused with the reason (`require_finite_total_reward`).
 /// - Stops when U(b0) − L(b0) ≤ precision (`gap_reached`), or at the time or trial
 ///   limit with the best bounds so far (`time_limit`, `iteration_limit`).
 #include <dtplan/concepts/pomdp.hpp>
@@ -29,6 +33,7 @@
 #include <dtplan/solver/point_based_result.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
+#include <dtplan/solver/undiscounted_pomdp.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -51,7 +56,15 @@ struct sarsop {
   stop_criteria stop{};                   ///< further limits (trials via iteration_limit); composes with the above
   real trial_improvement = 0.5;           ///< ε of a trial as a fraction of the current gap at b0
   real prune_growth = 1.5;                ///< prune Γ once it has grown by this factor since the last prune
+  /// δ of SARSOP's δ-dominance pruning: a vector survives a prune when, at some sampled belief b, the
+  /// vector best at b does not dominate it on the whole L1 ball of radius δ around b; 0 keeps only the
+  /// vectors best at some sampled belief.
+  real delta = 0.0;
   std::size_t max_depth = 2000;           ///< trials never go deeper
+  /// With γ = 1 the trial's gap target ε γ^{-t} would not grow with depth, and trials would run to
+  /// max_depth along beliefs that converge but never repeat; ε ρ^{-t} with this ρ stops them (a
+  /// sampling heuristic only: the bounds stay sound whatever it is).
+  real undiscounted_depth_factor = 0.95;
   double progress_interval_s = 1.0;       ///< seconds between progress reports (stage "sarsop")
   progress_callback progress{};
   bound_options bounds{};                 ///< for the blind, QMDP and FIB initial bounds
@@ -90,15 +103,22 @@ template <TabularPomdp M>
 class sarsop_engine {
  public:
   sarsop_engine(const sarsop& opt, const M& m)
-      : opt_(opt), m_(m), updater_(m), gamma_(m.discount()), w_(m.num_states()), alpha_for_obs_(m.num_observations()) {}
+      : opt_(opt), m_(m), updater_(m), gamma_(m.discount()), w_(m.num_states()), alpha_for_obs_(m.num_observations()),
+        qu_(m.num_actions()) {}
 
   point_based_result run() {
     const solver_clock clock(opt_.cpu_time);
     const stop_criteria stop = opt_.stop | time_limit{opt_.timeout_s};
-    require_discounted(m_, "SARSOP");
     gamma_ = m_.discount();
-    alphas_ = blind_lower_bound(m_, opt_.bounds);
-    q_bound fib = fib_upper_bound(m_, opt_.bounds);
+    q_bound fib;
+    if (gamma_ < 1.0) {
+      alphas_ = blind_lower_bound(m_, opt_.bounds);
+      fib = fib_upper_bound(m_, opt_.bounds);
+    } else {
+      const auto goal = require_finite_total_reward(m_, "SARSOP");
+      alphas_ = undiscounted_blind_lower_bound(m_, goal);
+      fib = undiscounted_fib_bound(m_, undiscounted_qmdp_bound(m_, goal), opt_.bounds);
+    }
     auto corners = fib.state_values();
     upper_ = sawtooth_bound(std::move(corners), std::move(fib));
     root_ = node_for(initial_belief(m_));
@@ -130,7 +150,7 @@ class sarsop_engine {
         out.status = solver_status::iteration_limit;
         break;
       }
-      trial(u - l);
+      trial(u - l, clock);
       ++trials_;
       if (alphas_.size() >= prune_at_) prune_alphas();
       if (upper_.num_points() >= upper_prune_at_) {
@@ -273,27 +293,30 @@ class sarsop_engine {
     return br.reward + gamma_ * v;
   }
 
-  void trial(real root_gap) {
+  /// One trial; a long one stops descending, and backing up, at the time limit (a partial trial
+  /// leaves both bounds sound).
+  void trial(real root_gap, const solver_clock& clock) {
     const real eps = opt_.trial_improvement * root_gap;
     path_.clear();
     std::uint32_t id = root_;
     real target_l = lower(root_);
     real target_u = target_l + eps;
-    real scale = 1.0;  // γ^{-t}
+    real scale = 1.0;  // γ^{-t} (ρ^{-t} when γ = 1)
     for (std::size_t t = 0;; ++t) {
       const real l = lower(id), u = upper(id);
       if (u - l <= eps * scale) break;
       if (t > 0 && u <= target_l && u <= std::max(target_u, l + eps * scale)) break;
-      if (t >= opt_.max_depth) break;
+      if (t >= opt_.max_depth || (t % 8 == 7 && clock.seconds() >= opt_.timeout_s)) break;
       expand(id);
       const std::size_t na = m_.num_actions();
       std::size_t best_a = 0;
-      real best_qu = -std::numeric_limits<real>::infinity(), best_ql = best_qu;
+      real best_qu = -std::numeric_limits<real>::infinity();
       for (std::size_t a = 0; a < na; ++a) {
         const real qu = q_upper(id, a);
+        qu_[a] = qu;
         if (qu > best_qu) best_qu = qu, best_a = a;
-        best_ql = std::max(best_ql, q_lower(id, a));
       }
+      const real best_ql = best_q_lower(id).second;
       const real l2 = std::max(target_l, best_ql);
       const real u2 = std::max(target_u, best_ql + eps * scale);
       const branch& br = nodes_[id].branches[best_a];
@@ -316,13 +339,33 @@ class sarsop_engine {
       target_l = (l2 - br.reward - gamma_ * others_l) / (gamma_ * p);
       target_u = (u2 - br.reward - gamma_ * others_u) / (gamma_ * p);
       id = br.children[best_o].node;
-      scale /= gamma_;
+      scale /= gamma_ < 1.0 ? gamma_ : opt_.undiscounted_depth_factor;
     }
     for (auto it = path_.rbegin(); it != path_.rend(); ++it) {
+      if (backups_ % 8 == 7 && clock.seconds() >= opt_.timeout_s) break;
       backup_lower(*it);
       backup_upper(*it);
       ++backups_;
     }
+  }
+
+  /// max_a Q_L(b, a) and its action. Q_L(b, a) ≤ Q_U(b, a), so actions are tried by decreasing Q_U
+  /// and the search stops at the first whose Q_U cannot beat the best Q_L: the children of the others
+  /// are not brought up to date with Γ, which is most of the cost of a backup.
+  /// Precondition: qu_ holds Q_U(b, ·) of this node.
+  std::pair<std::size_t, real> best_q_lower(std::uint32_t id) {
+    const std::size_t na = m_.num_actions();
+    order_.resize(na);
+    for (std::size_t a = 0; a < na; ++a) order_[a] = static_cast<std::uint32_t>(a);
+    std::sort(order_.begin(), order_.end(), [&](std::uint32_t x, std::uint32_t y) { return qu_[x] > qu_[y]; });
+    std::size_t best_a = order_[0];
+    real best_v = -std::numeric_limits<real>::infinity();
+    for (std::uint32_t a : order_) {
+      if (qu_[a] <= best_v) break;
+      const real v = q_lower(id, a);
+      if (v > best_v) best_v = v, best_a = a;
+    }
+    return {best_a, best_v};
   }
 
   /// Adds the best one-step-lookahead alpha vector at the node when it raises L there.
@@ -330,12 +373,8 @@ class sarsop_engine {
     expand(id);
     const std::size_t na = m_.num_actions();
     const real current = lower(id);
-    std::size_t best_a = 0;
-    real best_v = -std::numeric_limits<real>::infinity();
-    for (std::size_t a = 0; a < na; ++a) {
-      const real v = q_lower(id, a);
-      if (v > best_v) best_v = v, best_a = a;
-    }
+    for (std::size_t a = 0; a < na; ++a) qu_[a] = q_upper(id, a);
+    const auto [best_a, best_v] = best_q_lower(id);
     if (!(best_v > current + 1e-12 * (1.0 + std::abs(current)))) return;
     // α_{a,o}: the best vector at each successor; at impossible observations any vector
     // will do (it weighs only states outside the support), so take the one best at b.
@@ -349,26 +388,53 @@ class sarsop_engine {
     alphas_.push_back(std::move(alpha));
   }
 
+  /// Precondition: backup_lower(id) just ran, so qu_ holds Q_U(b, ·) (adding alpha vectors leaves U alone).
   void backup_upper(std::uint32_t id) {
-    expand(id);
-    const std::size_t na = m_.num_actions();
     real best = -std::numeric_limits<real>::infinity();
-    for (std::size_t a = 0; a < na; ++a) best = std::max(best, q_upper(id, a));
+    for (std::size_t a = 0; a < m_.num_actions(); ++a) best = std::max(best, qu_[a]);
     if (best < upper(id) - 1e-12 * (1.0 + std::abs(best)))
       (void)upper_.add(nodes_[id].b, best);
   }
 
-  /// Keeps the vectors that are best at some expanded belief (and the root's).
+  /// Keeps the vectors that are best at some expanded belief (and the root's), and with δ > 0 those
+  /// not δ-dominated there: α_best dominates α on the ball {b′ : ‖b′ − b‖₁ ≤ δ} when
+  /// (α_best − α)·b ≥ δ/2 · span(α_best − α), since moving δ/2 of mass changes the difference by at
+  /// most that. span(α_best − α) ≤ span(α_best) + span(α) screens most pairs without an O(|S|) pass.
   void prune_alphas() {
-    std::vector<unsigned char> used(alphas_.size(), 0);
-    for (std::uint32_t id = 0; id < nodes_.size(); ++id)
-      if (!nodes_[id].branches.empty() || id == root_) {
-        (void)lower(id);
-        used[nodes_[id].best_alpha] = 1;
+    const std::size_t k = alphas_.size();
+    std::vector<unsigned char> used(k, 0);
+    const real delta = opt_.delta;
+    std::vector<real> hi, lo;
+    if (delta > 0.0) {
+      hi.resize(k), lo.resize(k);
+      for (std::size_t j = 0; j < k; ++j) {
+        const auto [mn, mx] = std::minmax_element(alphas_[j].values.begin(), alphas_[j].values.end());
+        lo[j] = *mn, hi[j] = *mx;
       }
+    }
+    for (std::uint32_t id = 0; id < nodes_.size(); ++id) {
+      if (nodes_[id].branches.empty() && id != root_) continue;
+      const real l = lower(id);
+      const std::uint32_t best = nodes_[id].best_alpha;
+      used[best] = 1;
+      if (!(delta > 0.0)) continue;
+      const auto& vb = alphas_[best].values;
+      for (std::size_t j = 0; j < k; ++j) {
+        if (used[j]) continue;
+        const real margin = l - alphas_[j].dot(nodes_[id].b);
+        if (margin >= 0.5 * delta * ((hi[best] - lo[best]) + (hi[j] - lo[j]))) continue;
+        const auto& vj = alphas_[j].values;
+        real dmin = std::numeric_limits<real>::infinity(), dmax = -dmin;
+        for (std::size_t s = 0; s < vj.size(); ++s) {
+          const real d = vb[s] - vj[s];
+          dmin = std::min(dmin, d), dmax = std::max(dmax, d);
+        }
+        if (margin < 0.5 * delta * (dmax - dmin)) used[j] = 1;
+      }
+    }
     std::vector<alpha_vector> kept;
-    for (std::size_t k = 0; k < alphas_.size(); ++k)
-      if (used[k]) kept.push_back(std::move(alphas_[k]));
+    for (std::size_t j = 0; j < k; ++j)
+      if (used[j]) kept.push_back(std::move(alphas_[j]));
     alphas_ = std::move(kept);
     ++epoch_;
     prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
@@ -389,6 +455,8 @@ class sarsop_engine {
   std::vector<belief_successor> successors_;
   std::vector<real> w_;
   std::vector<std::uint32_t> alpha_for_obs_;
+  std::vector<real> qu_;
+  std::vector<std::uint32_t> order_;
 };
 
 }  // namespace detail
@@ -396,7 +464,8 @@ class sarsop_engine {
 /// Solves a discounted tabular POMDP from its start belief with SARSOP-like sampling.
 /// \tparam M a `TabularPomdp` (e.g. `sparse_pomdp`).
 /// \returns the alpha-vector policy, L(b0) ≤ V*(b0) ≤ U(b0), and why it stopped.
-/// Throws `error` when γ = 1 (see `require_discounted`).
+/// With γ = 1 it solves models whose absorbing goal makes the total reward finite, with the bounds
+/// of `undiscounted_pomdp.hpp`, and throws `error` saying why for the others.
 /// Complexity per trial step: O(|A|·|O|·(|Γ| + #points)·nnz(b)) for the bounds at the
 /// children, plus O(nnz(T_a) + nnz(O_a)) per alpha vector built.
 template <TabularPomdp M>
