@@ -1,14 +1,21 @@
-// paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub] [--pomdp-timeout S]
+// paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub|both] [--pomdp-timeout S]
+//              [--bounds-model M.pomdp]...
 //
 // The paper's Figure 6 and Figure 7 reproduced: every Figure 6 row (examples/icub_catch/
 // configs/fig6_*.json) generated, planned and simulated, printed beside the paper's figures
 // with the speed-up as a ratio (paper time / dtplan time, both wall-clock; the paper's on its
-// 2017 machine with APPL); Figure 7: P(reaching an unsafe state) for each σ of the arm rows,
+// 2017 machine with APPL). Steps to catch come from the continuous-space simulator with the
+// iCub agent (the left arm v1, torso free, by inverse kinematics: the paper's Agent
+// Controller) and with the grid agent (the model's ideal controller) side by side (--agent
+// both, the default). Figure 7: P(reaching an unsafe state) for each σ of the arm rows,
 // for the policy planned at σ and for policies planned at one σ and checked at another, the
 // bounded probabilities P(F<=k unsafe) (Figure 7a's curves), and the induced DTMC's states,
 // transitions and build time beside Figure 7b. Writes DIR/paper_tables.json and
-// DIR/fig7a.csv (k, log10 k, sigma, p) for scripts/plot_safety.py. Not a Google Benchmark:
-// one run, wall-clock seconds.
+// DIR/fig7a.csv (k, log10 k, sigma, p) for scripts/plot_safety.py, and the SARSOP-like solver's
+// bounds at b0 after every trial (time_s, trials, lower, upper) of the static-ball POMDP as
+// DIR/fig6_pomdp_static.bounds.csv, and of each --bounds-model file as DIR/STEM.bounds.csv, for
+// scripts/plot_pomdp_bounds.py. Not a Google Benchmark: one run, wall-clock seconds.
+#include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_task.hpp>
@@ -75,14 +82,23 @@ struct arm_model {
 struct measured {
   std::size_t states = 0, actions = 0, observations = 0;
   double domain_s = 0.0, policy_s = 0.0;
-  task_simulation_result sim;
+  task_simulation_result sim, sim_icub;  // grid agent, iCub agent
   task_simulation_options sim_options;
-  bool simulated = false;
+  bool simulated = false, simulated_icub = false;
   std::string solver_status;
   double lower = NAN, upper = NAN;
 };
 
 real metres_per_sample(const task_config& c) { return c.trajectory.type == "line" ? std::abs(c.trajectory.velocity) : 0.02; }
+
+// Writes the solver's bounds at b0 at every progress report (interval 0: after every trial).
+progress_callback bounds_writer(std::ofstream& out) {
+  out.precision(12);
+  out << "time_s,trials,lower,upper\n";
+  return [&out](const progress_report& r) {
+    out << r.elapsed_s << ',' << r.iteration << ',' << r.lower << ',' << r.upper << '\n';
+  };
+}
 
 std::string machine() {
   std::string cpu = "unknown CPU";
@@ -103,8 +119,9 @@ std::string machine() {
 int main(int argc, char** argv) {
   fs::path dir = "examples/icub_catch/configs", out = "out";
   std::size_t episodes = 1000, steps = 30;
-  std::string agent = "grid";
+  std::string agent = "both";
   double pomdp_timeout = 60.0;
+  std::vector<fs::path> bounds_models;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -118,13 +135,15 @@ int main(int argc, char** argv) {
     else if (a == "--episodes") episodes = std::stoul(value());
     else if (a == "--agent") agent = value();
     else if (a == "--pomdp-timeout") pomdp_timeout = std::stod(value());
+    else if (a == "--bounds-model") bounds_models.emplace_back(value());
     else if (a == "--help" || a == "-h") {
-      std::printf("paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub] [--pomdp-timeout S]\n");
+      std::printf("paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub|both] [--pomdp-timeout S] "
+                  "[--bounds-model M.pomdp]...\n");
       return 0;
     } else dir = a;
   }
-  if (agent != "grid" && agent != "icub") {
-    std::fprintf(stderr, "paper_tables: --agent is grid or icub\n");
+  if (agent != "grid" && agent != "icub" && agent != "both") {
+    std::fprintf(stderr, "paper_tables: --agent is grid, icub or both\n");
     return 2;
   }
   fs::create_directories(out);
@@ -150,7 +169,10 @@ int main(int argc, char** argv) {
         r.actions = tables.num_actions();
         if constexpr (Pomdp<task_type>) {
           r.observations = tables.num_observations();
-          const point_based_result s = solve(sarsop{.precision = 1e-3, .timeout_s = pomdp_timeout}, tables);
+          std::ofstream bounds(out / (std::string(row.file) + ".bounds.csv"));
+          const point_based_result s = solve(sarsop{.precision = 1e-3, .timeout_s = pomdp_timeout,
+                                                    .progress_interval_s = 0.0, .progress = bounds_writer(bounds)},
+                                             tables);
           r.policy_s = s.time_s;
           r.solver_status = std::string(to_string(s.status));
           r.lower = s.lower;
@@ -164,14 +186,18 @@ int main(int argc, char** argv) {
           o.seed = 1;
           o.sigma = c.noise.sigma * metres_per_sample(c);
           r.sim_options = o;
-          if (agent == "icub") {
-            const icub_agent a(make_icub_arm({.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
-                                              .version = parse_icub_version(c.controller.version)}));
-            r.sim = simulate(task, a, s.policy, o);
-          } else {
+          if (agent != "icub") {
             r.sim = simulate(task, grid_agent{}, s.policy, o);
+            r.simulated = true;
           }
-          r.simulated = true;
+          if (agent != "grid") {
+            const icub_agent a = make_icub_agent(c.controller.arm == "right" ? arm_side::right : arm_side::left,
+                                                 parse_icub_version(c.controller.version));
+            const auto t1 = std::chrono::steady_clock::now();
+            r.sim_icub = simulate(task, a, s.policy, o);
+            std::fprintf(stderr, "[paper_tables]   iCub agent: %zu episodes in %.1f s\n", episodes, since(t1));
+            r.simulated_icub = true;
+          }
           if (c.human.enabled) {
             arm_model am{.m = {}, .pi = s.policy, .unsafe = state_set(tables.num_states()),
                          .goal = state_set(tables.num_states()), .sigma = c.noise.sigma};
@@ -187,25 +213,44 @@ int main(int argc, char** argv) {
     }
 
     // ---- Figure 6
-    std::printf("\nFigure 6 (paper beside dtplan; %s; simulated steps over %zu episodes, %s agent)\n", machine().c_str(),
-                episodes, agent.c_str());
-    std::printf("%-48s %7s %4s | %8s %8s %7s | %9s %9s %8s | %5s %9s %7s %6s %6s\n", "row", "states", "acts",
-                "gen(p)", "gen", "ratio", "plan(p)", "plan", "ratio", "steps", "dtplan", "median", "catch", "coll");
+    std::printf("\nFigure 6 (paper beside dtplan; %s; simulated over %zu episodes: steps to catch mean and median, "
+                "catch and collision rates, with the iCub agent and the grid agent)\n",
+                machine().c_str(), episodes);
+    std::printf("%-48s %7s %4s | %8s %8s %7s | %9s %9s %8s | %5s | %-27s | %-27s\n", "", "", "", "", "", "", "", "",
+                "", "paper", "iCub agent (arm, IK)", "grid agent (ideal)");
+    std::printf("%-48s %7s %4s | %8s %8s %7s | %9s %9s %8s | %5s | %6s %6s %6s %6s | %6s %6s %6s %6s\n", "row",
+                "states", "acts", "gen(p)", "gen", "ratio", "plan(p)", "plan", "ratio", "steps", "mean", "median",
+                "catch", "coll", "mean", "median", "catch", "coll");
     nlohmann::json j6 = nlohmann::json::array();
+    const auto cells = [](bool have, const task_simulation_result& sim) {
+      char buf[96] = "";
+      if (!have) {
+        std::snprintf(buf, sizeof buf, "%6s %6s %6s %6s", "-", "-", "-", "-");
+        return std::string(buf);
+      }
+      const auto& st = sim.steps_to_catch;
+      char mean[16] = "fail", median[16] = "-";
+      if (st.count) std::snprintf(mean, sizeof mean, "%.2f", st.mean), std::snprintf(median, sizeof median, "%.0f", st.median);
+      std::snprintf(buf, sizeof buf, "%6s %6s %6.3f %6.3f", mean, median, sim.catch_rate, sim.collision_rate);
+      return std::string(buf);
+    };
+    const auto sim_json = [](const task_simulation_result& sim) {
+      const auto& st = sim.steps_to_catch;
+      return nlohmann::json{
+          {"catch_rate", sim.catch_rate},
+          {"collision_rate", sim.collision_rate},
+          {"steps_to_catch_mean", st.count ? nlohmann::json(st.mean) : nlohmann::json(nullptr)},
+          {"steps_to_catch_median", st.count ? nlohmann::json(st.median) : nlohmann::json(nullptr)},
+          {"steps_to_catch_mean_95",
+           st.count ? nlohmann::json({st.mean_interval.lower, st.mean_interval.upper}) : nlohmann::json(nullptr)},
+          {"simulation_time_s", sim.time_s}};
+    };
     for (const paper_row& row : paper_rows) {
       const measured& r = results[row.file];
-      char steps[64] = "-", median[32] = "-", catch_rate[32] = "-", coll[32] = "-";
-      if (r.simulated) {
-        const auto& s = r.sim.steps_to_catch;
-        if (s.count) std::snprintf(steps, sizeof steps, "%.2f", s.mean);
-        else std::snprintf(steps, sizeof steps, "fail");
-        if (s.count) std::snprintf(median, sizeof median, "%.0f", s.median);
-        std::snprintf(catch_rate, sizeof catch_rate, "%.3f", r.sim.catch_rate);
-        std::snprintf(coll, sizeof coll, "%.3f", r.sim.collision_rate);
-      }
-      std::printf("%-48s %7zu %4zu | %7.2fs %7.4fs %6.0fx | %8.2fs %8.4fs %7.0fx | %5s %9s %7s %6s %6s\n", row.label,
+      std::printf("%-48s %7zu %4zu | %7.2fs %7.4fs %6.0fx | %8.2fs %8.4fs %7.0fx | %5s | %s | %s\n", row.label,
                   r.states, r.actions, row.domain_s, r.domain_s, row.domain_s / r.domain_s, row.policy_s, r.policy_s,
-                  row.policy_s / r.policy_s, row.steps, steps, median, catch_rate, coll);
+                  row.policy_s / r.policy_s, row.steps, cells(r.simulated_icub, r.sim_icub).c_str(),
+                  cells(r.simulated, r.sim).c_str());
       nlohmann::json e{{"row", row.file},          {"label", row.label},
                        {"states", r.states},       {"actions", r.actions},
                        {"observations", r.observations},
@@ -215,17 +260,16 @@ int main(int argc, char** argv) {
                        {"policy_speedup", row.policy_s / r.policy_s},
                        {"solver_status", r.solver_status},
                        {"paper_steps", row.steps}};
-      if (r.simulated) {
-        const auto& s = r.sim.steps_to_catch;
-        e["sigma_m"] = r.sim_options.sigma;
-        e["catch_rate"] = r.sim.catch_rate;
-        e["collision_rate"] = r.sim.collision_rate;
-        e["steps_to_catch_mean"] = s.count ? nlohmann::json(s.mean) : nlohmann::json(nullptr);
-        e["steps_to_catch_median"] = s.count ? nlohmann::json(s.median) : nlohmann::json(nullptr);
-        e["steps_to_catch_mean_95"] = s.count ? nlohmann::json({s.mean_interval.lower, s.mean_interval.upper}) : nlohmann::json(nullptr);
-      } else {
-        e["pomdp_bounds"] = {r.lower, r.upper};
+      if (r.simulated || r.simulated_icub) e["sigma_m"] = r.sim_options.sigma;
+      // The top-level simulation keys are the grid agent's when it ran (as before), else the iCub
+      // agent's; "grid" and "icub" hold each.
+      if (r.simulated || r.simulated_icub) {
+        const nlohmann::json top = sim_json(r.simulated ? r.sim : r.sim_icub);  // named: items() refers to it
+        for (const auto& [k, v] : top.items()) e[k] = v;
       }
+      if (r.simulated) e["grid"] = sim_json(r.sim);
+      if (r.simulated_icub) e["icub"] = sim_json(r.sim_icub);
+      if (!r.simulated && !r.simulated_icub) e["pomdp_bounds"] = {r.lower, r.upper};
       j6.push_back(e);
     }
     const measured& pomdp = results["fig6_pomdp_static"];
@@ -290,6 +334,17 @@ int main(int argc, char** argv) {
     nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
                        {"figure7_cross", cross}, {"figure7b", j7b}};
     std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
+    for (const fs::path& model : bounds_models) {
+      const sparse_pomdp pm = read_pomdp(model);
+      const fs::path file = out / (model.stem().string() + ".bounds.csv");
+      std::ofstream bounds(file);
+      const point_based_result s = solve(sarsop{.precision = 1e-3, .timeout_s = pomdp_timeout,
+                                                .progress_interval_s = 0.0, .progress = bounds_writer(bounds)},
+                                         pm);
+      std::printf("%s: SARSOP-like solver %s, bounds at b0 [%.6g, %.6g] after %zu trials in %.4f s -> %s\n",
+                  model.filename().string().c_str(), std::string(to_string(s.status)).c_str(), s.lower, s.upper,
+                  s.iterations, s.time_s, file.string().c_str());
+    }
     std::printf("\nwritten: %s, %s\n", (out / "paper_tables.json").string().c_str(), (out / "fig7a.csv").string().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "paper_tables: error: %s\n", e.what());
