@@ -6,7 +6,7 @@ usage: /usr/bin/python3 scripts/plot_pomdp_bounds.py OUT_BASE BOUNDS.csv [BOUNDS
 Each BOUNDS.csv (columns time_s, trials, lower, upper: one row per trial of the SARSOP-like
 solver, as `paper_tables` and `dtplan catch` write them) becomes one panel: the lower bound
 L(b0) and the upper bound U(b0) against wall-clock time (log scale), the gap shaded, and the
-number of trials on the top axis. Writes OUT_BASE.png and OUT_BASE.svg.
+number of trials on the right axis (time on a log scale when it spans more than 20x). Writes OUT_BASE.png and OUT_BASE.svg.
 """
 import csv
 import math
@@ -54,8 +54,12 @@ def main(argv):
         ax.step(t, up, where="post", color="tab:red", label="upper bound U(b0)")
         ax.step(t, lo, where="post", color="tab:blue", label="lower bound L(b0)")
         ax.fill_between(t, lo, up, step="post", color="grey", alpha=0.2, label="gap U - L")
-        ax.set_xscale("log")
-        ax.set_xlabel("wall-clock time since the solver started (s, log scale)")
+        if t[-1] / t[0] >= 20:
+            ax.set_xscale("log")
+            ax.set_xlabel("wall-clock time since the solver started (s, log scale)")
+        else:  # less than a decade and a bit (the initial bounds took most of the run): linear
+            ax.set_xlabel("wall-clock time since the solver started (s)")
+            ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 2))
         ax.set_ylabel("value of the start belief b0 (expected discounted reward)")
         stem = os.path.basename(path).replace(".bounds.csv", "")
         gap = up[-1] - lo[-1]
