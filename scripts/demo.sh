@@ -14,7 +14,8 @@
 #   DEMO_ALL_MODELS=1 write the .pomdp/.pomdpx of every configuration; by default only those of
 #                     the noiseless MDP and of the POMDP (a few MB), since the noisy MDPs' are
 #                     ~100 MB each and take most of the run to write
-# Takes about 10 minutes after the build on 2 cores.
+# Takes about 3 minutes after the build on 2 shared cores (most of it the repair and synthesis of
+# the three arm rows), and writes about 100 MB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${DTPLAN_BUILD_DIR:-build/release}
