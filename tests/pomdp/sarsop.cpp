@@ -88,3 +88,22 @@ TEST_CASE("SARSOP stops at its limits with sound bounds and reports progress") {
   CHECK(r3.status == solver_status::time_limit);
   CHECK_THROWS_AS((void)solve(sarsop{}, test::tiger(1.0)), error);
 }
+
+TEST_CASE("SARSOP with delta-dominance pruning keeps sound bounds and reaches the gap") {
+  const auto m = test::tiger(0.95);
+  test::exhaustive_solver exact(m);
+  const auto [lo, hi] = exact.bracket(dense(initial_belief(m), 2), 400);
+  for (real delta : {0.0, 0.01, 0.1}) {
+    CAPTURE(delta);
+    const auto r = solve(sarsop{.precision = 1e-3, .timeout_s = 20.0, .prune_growth = 1.1, .delta = delta}, m);
+    CHECK(r.status == solver_status::gap_reached);
+    CHECK(r.lower <= hi + 1e-9);
+    CHECK(r.upper >= lo - 1e-9);
+    CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+  }
+  // At one prune δ-dominance keeps a superset of what plain pruning keeps; with δ = 2 (the simplex's L1
+  // diameter) it keeps almost everything, so the run ends with at least as many vectors.
+  const auto plain = solve(sarsop{.precision = 1e-3, .stop = iteration_limit{40}, .prune_growth = 1.1}, m);
+  const auto wide = solve(sarsop{.precision = 1e-3, .stop = iteration_limit{40}, .prune_growth = 1.1, .delta = 2.0}, m);
+  CHECK(wide.policy.size() >= plain.policy.size());
+}
