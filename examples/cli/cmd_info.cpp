@@ -41,15 +41,19 @@ int run(const info_request& req) {
   std::vector<std::string> warnings;
   cassandra_options options;
   options.on_warning = [&](const std::string& w) { warnings.push_back(w); };
-  const std::string text = io_detail::read_whole_file(path);
+  io_detail::mapped_text mapped(path);
+  const std::string_view text = mapped.view();
   const auto first = text.find_first_not_of(" \t\r\n");
   std::variant<sparse_mdp, sparse_pomdp> model;
   std::string format;
-  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string::npos && text[first] == '<')) {
+  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string_view::npos && text[first] == '<')) {
     model = parse_pomdpx(text, path.string(), options);
     format = "pomdpx";
   } else {
-    model = parse_cassandra(text, path.string(), options).model;
+    model = io_detail::cassandra_parser(text, path.string(), options,
+                                        [&mapped](const char* p) { mapped.release_before(p); })
+                .parse()
+                .model;
     format = model.index() == 1 ? "cassandra-pomdp" : "cassandra-mdp";
   }
   for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());

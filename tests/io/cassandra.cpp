@@ -10,6 +10,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -435,6 +436,41 @@ TEST_CASE("malformed files in tests/data/bad fail with their exact messages") {
     ++checked;
   }
   CHECK(checked >= 40);
+}
+
+TEST_CASE("a file read through its memory map, released as the reader passes, equals the text parsed whole") {
+  // Megabytes of statements, so that the reader hands pages back many times (every 256 KiB), and a late error whose
+  // message needs the text of a line far behind the start.
+  const std::uint32_t n = 2000;
+  std::ostringstream text;
+  text << "discount: 0.9\nvalues: reward\nstates: " << n << "\nactions: 3\nobservations: 2\n";
+  for (int a = 0; a < 3; ++a)
+    for (std::uint32_t s = 0; s < n; ++s)
+      for (std::uint32_t k = 0; k < 8; ++k)
+        text << "T: " << a << " : " << s << " : " << (s * 7 + k * 13 + a) % n << "   0.125   # padding padding\n";
+  text << "O: * : * : 0 0.25\nO: * : * : 1 0.75\nR: * : * : * : * 1.5\n";
+  const std::string good = text.str();
+  REQUIRE(good.size() > std::size_t{2} << 20);
+  const auto dir = std::filesystem::temp_directory_path() / "dtplan-mapped-text-test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "large.pomdp";
+  std::ofstream(path, std::ios::binary) << good;
+  const auto whole = pomdp_of(good);
+  auto mapped = read_cassandra(path);
+  REQUIRE(mapped.is_pomdp());
+  require_same(std::get<sparse_pomdp>(mapped.model), whole);
+
+  std::ofstream(path, std::ios::binary) << good << "T: 0 : 1 : nowhere 1.0\n";
+  std::string message = "no error";
+  try {
+    (void)read_cassandra(path);
+  } catch (const error& e) {
+    message = e.what();
+  }
+  const std::string expected_line = ":" + std::to_string(std::count(good.begin(), good.end(), '\n') + 1) + ":";
+  CHECK(message.find(path.string() + expected_line) == 0);
+  CHECK(message.find("nowhere") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the grid models: slip, walls, an absorbing goal and rewards on entering it") {

@@ -24,7 +24,8 @@
 /// names are kept when the model has them. R(s, a) is written as `R: a : s : * : * r`.
 ///
 /// Complexity: reading is linear in the file size plus O(nnz log(row length)) to resolve overrides;
-/// memory beyond the final model is the assignment log (24 bytes per T/O value in the file).
+/// memory beyond the final model is the assignment log (16 bytes per T/O value in the file); files are
+/// memory-mapped and their pages handed back as the reader passes them, so the text never sits in memory whole.
 #include <dtplan/io/detail_cassandra.hpp>
 #include <dtplan/io/detail_text.hpp>
 #include <dtplan/model/sparse_mdp.hpp>
@@ -47,8 +48,10 @@ namespace dtplan {
 /// Reads a `.pomdp` or `.mdp` file, keeping the file's rewards and the warnings.
 [[nodiscard]] inline cassandra_model read_cassandra(const std::filesystem::path& path,
                                                     const cassandra_options& options = {}) {
-  const std::string text = io_detail::read_whole_file(path);
-  return parse_cassandra(text, path.string(), options);
+  io_detail::mapped_text text(path);
+  return io_detail::cassandra_parser(text.view(), path.string(), options,
+                                     [&text](const char* p) { text.release_before(p); })
+      .parse();
 }
 
 /// Reads a Cassandra `.pomdp` file. Throws `error` if the file has no `observations:` (it is an MDP).

@@ -97,14 +97,22 @@ namespace io_detail {
 
 class cassandra_parser {
  public:
-  cassandra_parser(std::string_view text, std::string file, const cassandra_options& options)
+  /// `release(p)`, when given, is called every 256 KiB with the position reached: the text before it
+  /// (less a margin) is no longer needed (`mapped_text::release_before`).
+  cassandra_parser(std::string_view text, std::string file, const cassandra_options& options,
+                   std::function<void(const char*)> release = {})
       : text_(text), p_(text.data()), end_(text.data() + text.size()), line_start_(text.data()),
-        file_(std::move(file)), options_(options) {}
+        file_(std::move(file)), options_(options), release_(std::move(release)) {}
 
   cassandra_model parse() {
     parse_preamble();
     if (peek_is_name("start")) parse_start();
-    while (peek().kind != tk::end) parse_statement();
+    const char* released_at = p_;
+    constexpr std::ptrdiff_t release_every = std::ptrdiff_t{256} << 10;
+    while (peek().kind != tk::end) {
+      parse_statement();
+      if (release_ && p_ - released_at >= release_every) release_(released_at = p_);
+    }
     return build();
   }
 
@@ -1075,6 +1083,7 @@ class cassandra_parser {
   bool has_look_ = false;
   std::string file_;
   const cassandra_options& options_;
+  std::function<void(const char*)> release_;
 
   std::size_t discount_line_ = 0, values_line_ = 0, start_line_ = 0;
   real discount_ = 1.0;

@@ -1,11 +1,12 @@
 #pragma once
 /// \file
 /// Internal helpers shared by the file readers and writers of io/: reading a whole
-/// file, writing through a temporary file, and exact number formatting.
+/// file, a memory-mapped view of one, writing through a temporary file, and exact number formatting.
 #include <dtplan/core/error.hpp>
 #include <dtplan/fwd.hpp>
 
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,16 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+
+#if __has_include(<sys/mman.h>) && __has_include(<unistd.h>) && __has_include(<fcntl.h>)
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#define DTPLAN_HAS_MMAP 1
+#else
+#define DTPLAN_HAS_MMAP 0
+#endif
 
 namespace dtplan::io_detail {
 
@@ -38,6 +49,66 @@ inline std::string read_whole_file(const std::filesystem::path& path) {
   if (in.bad()) throw error({.message = "error while reading file", .where = {.file = path.string()}});
   return text;
 }
+
+/// A read-only view of a file's text: memory-mapped where the system allows it (POSIX), else read
+/// into a string. A reader that consumes the text front to back calls `release_before(p)` now and then:
+/// the mapped pages before `p` are handed back to the system, so a large file never sits in memory
+/// whole beside the model being built from it. Pages released and touched again are read anew from the
+/// file (the mapping is private and never written), so a stale view is never wrong, only slower.
+class mapped_text {
+ public:
+  explicit mapped_text(const std::filesystem::path& path) {
+#if DTPLAN_HAS_MMAP
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* base = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (base != MAP_FAILED) {
+        base_ = static_cast<const char*>(base);
+        size_ = static_cast<std::size_t>(st.st_size);
+        released_ = base_;
+        ::madvise(base, size_, MADV_SEQUENTIAL);
+      }
+    }
+    if (fd >= 0) ::close(fd);
+    if (base_) return;
+#endif
+    fallback_ = read_whole_file(path);
+  }
+  mapped_text(const mapped_text&) = delete;
+  mapped_text& operator=(const mapped_text&) = delete;
+  ~mapped_text() {
+#if DTPLAN_HAS_MMAP
+    if (base_) ::munmap(const_cast<char*>(base_), size_);
+#endif
+  }
+
+  [[nodiscard]] std::string_view view() const noexcept {
+    return base_ ? std::string_view(base_, size_) : std::string_view(fallback_);
+  }
+
+  /// Hands back the whole pages that end before `p` (a position in `view()`), keeping a margin behind it.
+  void release_before(const char* p) noexcept {
+#if DTPLAN_HAS_MMAP
+    constexpr std::size_t margin = std::size_t{64} << 10;  // far more than any look-ahead token
+    if (!base_ || p < base_ + margin) return;
+    const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const auto end = reinterpret_cast<std::uintptr_t>(p - margin) / page * page;
+    const auto begin = reinterpret_cast<std::uintptr_t>(released_);
+    if (end <= begin) return;
+    ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
+    released_ = reinterpret_cast<const char*>(end);
+#else
+    (void)p;
+#endif
+  }
+
+ private:
+  const char* base_ = nullptr;
+  std::size_t size_ = 0;
+  const char* released_ = nullptr;
+  std::string fallback_;
+};
 
 /// Shortest decimal text that reads back to exactly `x` (`precision` 0), or `%.*g` with the given precision.
 inline std::string format_real(real x, int precision = 0) {

@@ -16,11 +16,14 @@ namespace dtplan {
 
 [[nodiscard]] inline std::variant<sparse_mdp, sparse_pomdp> read_model(const std::filesystem::path& path,
                                                                        const cassandra_options& options = {}) {
-  const std::string text = io_detail::read_whole_file(path);
+  io_detail::mapped_text mapped(path);
+  const std::string_view text = mapped.view();
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string::npos && text[first] == '<'))
+  if (io_detail::lower_extension(path) == ".pomdpx" || (first != std::string_view::npos && text[first] == '<'))
     return parse_pomdpx(text, path.string(), options);
-  cassandra_model m = parse_cassandra(text, path.string(), options);
+  cassandra_model m = io_detail::cassandra_parser(text, path.string(), options,
+                                                  [&mapped](const char* p) { mapped.release_before(p); })
+                          .parse();
   return std::move(m.model);
 }
 
