@@ -1,0 +1,124 @@
+// `dtplan solve` and `dtplan simulate` on POMDPs end to end: exit status, JSON keys, a .pomdpx
+// input giving the bounds of the equivalent .pomdp, and a written .policy simulated against its
+// lower bound. Skipped when the dtplan tool has not been built next to the tests.
+#include "../support.hpp"
+
+#include <dtplan/io/read_model.hpp>
+#include <dtplan/solver/sarsop.hpp>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <variant>
+
+namespace {
+std::filesystem::path tool() { return std::filesystem::path(DTPLAN_TEST_BINARY_DIR) / ".." / "bin" / "dtplan"; }
+
+struct run_result {
+  int status = -1;
+  std::string out;
+};
+
+run_result run(const std::string& arguments) {
+  run_result r;
+  const std::string command = tool().string() + " " + arguments + " 2>/dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+std::filesystem::path scratch_dir() {
+  auto dir = std::filesystem::temp_directory_path() / ("dtplan-pomdp-cli-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("dtplan solve on a POMDP: JSON keys, .pomdpx input, exit statuses") {
+  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  const auto dir = scratch_dir();
+  const auto tiger = dtplan::test::data_dir() / "tiger.pomdp";
+  const auto pomdpx = dir / "tiger.pomdpx";
+  REQUIRE(run("convert " + quoted(tiger) + " " + quoted(pomdpx)).status == 0);
+
+  const run_result a = run("solve " + quoted(tiger) + " --json");
+  REQUIRE(a.status == 0);
+  const auto j = nlohmann::json::parse(a.out);
+  for (const char* key : {"status", "lower", "upper", "time_s", "alpha_vectors", "backups", "gap"}) {
+    CAPTURE(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j["status"] == "gap_reached");
+  CHECK(j["lower"].get<double>() <= j["upper"].get<double>());
+  CHECK(j["upper"].get<double>() - j["lower"].get<double>() <= 1e-3);
+  CHECK(j["alpha_vectors"].get<int>() >= 1);
+  CHECK(j["backups"].get<int>() >= 1);
+  // The library's solve of the same file (independent of the CLI's JSON path).
+  auto m = dtplan::read_model(tiger);
+  const auto r = dtplan::solve(dtplan::sarsop{}, std::get<dtplan::sparse_pomdp>(m));
+  CHECK(j["lower"].get<double>() == doctest::Approx(r.lower).epsilon(1e-12));
+  CHECK(j["upper"].get<double>() == doctest::Approx(r.upper).epsilon(1e-12));
+
+  // The same model as POMDPX: the same bounds.
+  const run_result b = run("solve " + quoted(pomdpx) + " --json");
+  REQUIRE(b.status == 0);
+  const auto k = nlohmann::json::parse(b.out);
+  CHECK(k["states"] == j["states"]);
+  CHECK(k["lower"].get<double>() == doctest::Approx(j["lower"].get<double>()).epsilon(1e-9));
+  CHECK(k["upper"].get<double>() == doctest::Approx(j["upper"].get<double>()).epsilon(1e-9));
+
+  for (const char* alg : {"pbvi", "qmdp", "fib"}) {
+    CAPTURE(alg);
+    const run_result q = run("solve " + quoted(tiger) + " --algorithm " + alg + " --json");
+    CHECK(q.status == 0);
+    const auto jq = nlohmann::json::parse(q.out);
+    CHECK(jq["lower"].get<double>() <= r.upper + 1e-9);
+    CHECK(jq["upper"].get<double>() >= r.lower - 1e-9);
+  }
+  CHECK(run("solve " + quoted(tiger) + " --algorithm nope").status == 2);
+  CHECK(run("solve " + quoted(tiger) + " --precision -1").status == 2);
+  CHECK(run("solve /nonexistent.pomdp").status == 2);
+  // Undiscounted tiger has no absorbing goal: refused (exit 2), never an abort.
+  CHECK(run("solve " + quoted(tiger) + " --discount 1").status == 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("dtplan simulate: a written policy earns about its lower bound") {
+  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  const auto dir = scratch_dir();
+  const auto tiger = dtplan::test::data_dir() / "tiger.pomdp";
+  const auto policy = dir / "tiger.policy";
+  const run_result s = run("solve " + quoted(tiger) + " --policy " + quoted(policy) + " --json");
+  REQUIRE(s.status == 0);
+  const double lower = nlohmann::json::parse(s.out)["lower"].get<double>();
+  const run_result sim =
+      run("simulate " + quoted(tiger) + " " + quoted(policy) + " --episodes 2000 --horizon 400 --seed 11 --json");
+  REQUIRE(sim.status == 0);
+  const auto j = nlohmann::json::parse(sim.out);
+  for (const char* key : {"mean", "episodes", "horizon", "seed"}) {
+    CAPTURE(key);
+    CHECK(j.contains(key));
+  }
+  CHECK(j["episodes"] == 2000);
+  const double mean = j["mean"].get<double>(), half = j["half_width"].get<double>();
+  CHECK(j["low"].get<double>() == doctest::Approx(mean - half));
+  // 400 steps: the discounted tail beyond them is below 0.95^400·100/0.05 < 3e-6.
+  CHECK(std::abs(mean - lower) <= half + 3e-6);
+  // Same seed, same result.
+  CHECK(run("simulate " + quoted(tiger) + " " + quoted(policy) + " --episodes 2000 --horizon 400 --seed 11 --json").out == sim.out);
+  CHECK(run("simulate " + quoted(tiger) + " /nonexistent.policy").status == 2);
+  std::filesystem::remove_all(dir);
+}
