@@ -5,7 +5,9 @@
 // - bm_paths_catch/<sigma>: the same on the reachable part of the catch task's policy-induced DTMC
 //   (paper_task with the human arm, reward-optimal policy), renumbered into a sparse_dtmc as PRISM builds it.
 // - bm_constrained_catch/<sigma>: max reward s.t. P(F unsafe) <= 0.01 on the catch task's MDP
-//   (10,584 states, 16 actions), materialisation outside the timing.
+//   (10,584 states, 16 actions), materialisation outside the timing; /global:0 is the default
+//   topological method (SCCs once, one exact pass per relaxed solve and evaluation), /global:1 the
+//   baseline (Gauss–Seidel over all states, a sparse LU of I − P per evaluation), both in this run.
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/model/sparse_dtmc.hpp>
 #include <dtplan/problems/paper_task.hpp>
@@ -105,11 +107,13 @@ void bm_paths_catch(benchmark::State& state) {
 }
 BENCHMARK(bm_paths_catch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// Arg 1: 0 = constrained_method::topological (the default), 1 = constrained_method::global (baseline).
 void bm_constrained_catch(benchmark::State& state) {
   const catch_case& c = catch_model(static_cast<real>(state.range(0)));
+  const auto method = state.range(1) == 0 ? constrained_method::topological : constrained_method::global;
   constrained_result r;
   for (auto _ : state) {
-    r = solve_constrained(c.mdp, c.unsafe, {.epsilon = 0.01});
+    r = solve_constrained(c.mdp, c.unsafe, {.epsilon = 0.01, .method = method});
     benchmark::DoNotOptimize(r.reward);
   }
   state.counters["states"] = static_cast<double>(c.mdp.num_states());
@@ -117,7 +121,17 @@ void bm_constrained_catch(benchmark::State& state) {
   state.counters["risk"] = r.checked_risk;
   state.counters["solves"] = static_cast<double>(r.relaxed_solves);
   state.counters["evaluations"] = static_cast<double>(r.evaluations);
+  state.counters["sweeps"] = static_cast<double>(r.sweeps);
+  state.counters["cyclic_sccs"] = static_cast<double>(r.cyclic_components);
+  state.counters["largest_scc"] = static_cast<double>(r.largest_component);
+  state.counters["gap"] = r.upper_bound - r.reward;
 }
-BENCHMARK(bm_constrained_catch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(bm_constrained_catch)->ArgNames({"sigma", "global"})->Args({1, 0})->Args({2, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_constrained_catch)
+    ->ArgNames({"sigma", "global"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace

@@ -26,9 +26,22 @@
 /// optimum; `upper_bound` is the smallest such value over the bracketing multipliers, so
 /// `upper_bound − reward` bounds the distance from optimal (up to the inner solves' tolerance).
 ///
-/// Every candidate policy is evaluated exactly (Eigen's sparse LU on I − γP_π, rewards and risk from
-/// one factorisation), and the final one is checked by the verifier (`check` on `induce(m, π)`).
-/// Complexity: O(sweeps · nnz) per relaxed solve, O(log) solves for the bisections, one LU per evaluation.
+/// ## Solving each step: one topological pass (`constrained_method::topological`, the default)
+/// The strongly connected components of the MDP's graph (the successors under every action; unsafe
+/// states end the run) are computed once, by Tarjan's algorithm, and every relaxed solve and every
+/// policy evaluation walks them sinks first. A one-state component is solved exactly: the value of
+/// action a is (c_a + γΣ_{t≠s} p(t)V(t)) / (1 − γ p(s)), the max over actions is the state's value
+/// (a fixed point of the one-state Bellman equation). A larger component is solved by Gauss–Seidel
+/// sweeps restricted to it (relaxed problems) or by a sparse LU of its rows alone (evaluations).
+/// On the catch task the time index makes the graph acyclic apart from absorbing states, so each
+/// relaxed solve and each evaluation is one exact pass over the transitions.
+/// `constrained_method::global` keeps the plain method (Gauss–Seidel over all states, one sparse LU
+/// of I − γP_π per evaluation) as a baseline.
+///
+/// Every candidate policy is evaluated exactly, and the final one is checked by the verifier
+/// (`check` on `induce(m, π)`).
+/// Complexity: O(nnz) to build the components; per relaxed solve O(nnz) on acyclic parts and
+/// O(sweeps · nnz_C) on a cyclic component C; O(log) solves for the bisections.
 #include <dtplan/concepts/mdp.hpp>
 #include <dtplan/core/error.hpp>
 #include <dtplan/core/sparse_distribution.hpp>
@@ -54,13 +67,23 @@
 
 namespace dtplan {
 
+/// How relaxed problems and policy evaluations are solved (see the file comment).
+enum class constrained_method {
+  topological,  ///< SCCs of the MDP once; exact on one-state components, iterative / LU per component
+  global,       ///< Gauss–Seidel over all states; one sparse LU of I − γP_π per evaluation (baseline)
+};
+
 struct constrained_options {
   real epsilon = 0.01;                ///< the bound on P(F unsafe)
   std::optional<real> discount{};     ///< γ of objective and risk; default 1 (see the file comment)
   real precision = 1e-10;             ///< of the relaxed solves (max change of a sweep) and of Pmin
   std::size_t max_bisections = 60;    ///< on the multiplier
+  /// Bisection on the multiplier stops when λ_hi − λ_lo ≤ this · λ_hi: the two policies are then
+  /// optimal for nearly the same λ, and their mixture is within `upper_bound − reward` of optimal.
+  real bisection_tolerance = 1e-9;
   std::size_t max_sweeps = 1'000'000; ///< per relaxed solve
   std::string unsafe_label = "unsafe";  ///< the label name used for the verifier's check
+  constrained_method method = constrained_method::topological;
 };
 
 enum class constrained_status {
@@ -105,6 +128,8 @@ struct constrained_result {
   real upper_bound = std::numeric_limits<real>::infinity();  ///< dual bound on the constrained optimum
   real min_risk = 0.0;     ///< Pmin(F unsafe)
   std::size_t relaxed_solves = 0, evaluations = 0;
+  std::size_t sweeps = 0;  ///< Gauss–Seidel sweeps of all relaxed solves (topological: of their slowest component)
+  std::size_t cyclic_components = 0, largest_component = 0;  ///< of the MDP's graph (topological method)
   double time_s = 0.0;
 };
 
@@ -233,6 +258,245 @@ policy_evaluation_result evaluate_risk_reward(const M& m, const randomised_polic
   return out;
 }
 
+/// The strongly connected components of an MDP's graph (an edge s → t when some action reaches t
+/// from s; unsafe states are left out, as they end the run), sinks first: every edge leaves a
+/// component for an earlier one. Tarjan's algorithm, iterative.
+struct mdp_components {
+  std::vector<state_index> order;      ///< the safe states, component by component
+  std::vector<std::size_t> bounds{0};  ///< component c is order[bounds[c], bounds[c + 1])
+  std::size_t cyclic = 0;              ///< components of more than one state
+  std::size_t largest = 0;             ///< states of the largest component
+};
+
+template <Mdp M>
+mdp_components components_of(const M& m, const state_set& unsafe) {
+  const std::size_t n = m.num_states(), na = m.num_actions();
+  std::vector<std::size_t> offsets(n + 1, 0);
+  std::vector<state_index> adjacent;
+  for (state_index s = 0; s < n; ++s) {
+    if (!unsafe.contains(s))
+      for (action_index a = 0; a < na; ++a)
+        for (auto [t, p] : m.transition(s, a))
+          if (p > 0.0 && t != s && !unsafe.contains(t)) adjacent.push_back(t);
+    offsets[s + 1] = adjacent.size();
+  }
+  constexpr state_index unvisited = std::numeric_limits<state_index>::max();
+  std::vector<state_index> index(n, unvisited), low(n, 0);
+  std::vector<char> on_stack(n, 0);
+  std::vector<state_index> stack;
+  std::vector<std::pair<state_index, std::size_t>> calls;  // (state, next edge)
+  mdp_components c;
+  c.order.reserve(n);
+  state_index counter = 0;
+  auto visit = [&](state_index v) {
+    index[v] = low[v] = counter++;
+    stack.push_back(v);
+    on_stack[v] = 1;
+    calls.emplace_back(v, offsets[v]);
+  };
+  for (state_index root = 0; root < n; ++root) {
+    if (unsafe.contains(root) || index[root] != unvisited) continue;
+    visit(root);
+    while (!calls.empty()) {
+      const state_index v = calls.back().first;
+      std::size_t& e = calls.back().second;
+      if (e < offsets[v + 1]) {
+        const state_index w = adjacent[e++];
+        if (index[w] == unvisited) visit(w);
+        else if (on_stack[w]) low[v] = std::min(low[v], index[w]);
+        continue;
+      }
+      if (low[v] == index[v]) {
+        const std::size_t first = c.order.size();
+        state_index w;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          c.order.push_back(w);
+        } while (w != v);
+        const std::size_t size = c.order.size() - first;
+        c.bounds.push_back(c.order.size());
+        c.cyclic += size > 1;
+        c.largest = std::max(c.largest, size);
+      }
+      calls.pop_back();
+      if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[v]);
+    }
+  }
+  return c;
+}
+
+/// `solve_relaxed` component by component (see the file comment): exact on one-state components,
+/// Gauss–Seidel sweeps inside larger ones (`sweeps` counts the sweeps of the slowest one).
+template <Mdp M>
+relaxed_solution solve_relaxed_ordered(const M& m, const state_set& unsafe, const mdp_components& c, real lambda,
+                                       real gamma, real tol, std::size_t max_sweeps,
+                                       const std::vector<char>* allowed = nullptr, std::vector<real> values = {}) {
+  const std::size_t n = m.num_states(), na = m.num_actions();
+  relaxed_solution out;
+  out.values = values.size() == n ? std::move(values) : std::vector<real>(n, 0.0);
+  out.converged = true;
+  std::vector<action_index> act(n, 0);
+  for (state_index s = 0; s < n; ++s)
+    if (unsafe.contains(s)) out.values[s] = 0.0;
+  auto usable = [&](state_index s) {
+    if (!allowed) return std::pair<const char*, bool>{nullptr, false};
+    const char* row = allowed->data() + std::size_t{s} * na;
+    bool any = false;
+    for (action_index a = 0; a < na; ++a) any |= row[a] != 0;
+    return std::pair<const char*, bool>{row, any};
+  };
+  auto better = [](real q, real best) { return q > best + 1e-12 * std::max(1.0, std::abs(best)); };
+  // One state alone: each action's value from its own fixed point (self-loops divided out).
+  auto solve_one = [&](state_index s) {
+    const auto [row, restrict] = usable(s);
+    real best = 0.0;
+    action_index best_a = 0;
+    bool first = true;
+    for (action_index a = 0; a < na; ++a) {
+      if (restrict && !row[a]) continue;
+      real q = m.reward(s, a), into_unsafe = 0.0, self = 0.0;
+      for (auto [t, p] : m.transition(s, a)) {
+        if (t == s) self += p;
+        else if (unsafe.contains(t)) into_unsafe += p;
+        else q += gamma * p * out.values[t];
+      }
+      q -= lambda * into_unsafe;
+      const real stay = gamma * self;
+      if (stay < 1.0) q /= 1.0 - stay;
+      else if (q != 0.0) q = q > 0.0 ? std::numeric_limits<real>::infinity() : -std::numeric_limits<real>::infinity();
+      if (first || better(q, best)) best = q, best_a = a, first = false;
+    }
+    if (!std::isfinite(best)) out.converged = false;  // a reward collected forever (γ = 1)
+    out.values[s] = best;
+    act[s] = best_a;
+  };
+  auto sweep_state = [&](state_index s) {
+    const auto [row, restrict] = usable(s);
+    real best = 0.0;
+    action_index best_a = 0;
+    bool first = true;
+    for (action_index a = 0; a < na; ++a) {
+      if (restrict && !row[a]) continue;
+      real q = m.reward(s, a), into_unsafe = 0.0;
+      for (auto [t, p] : m.transition(s, a)) {
+        if (unsafe.contains(t)) into_unsafe += p;
+        else q += gamma * p * out.values[t];
+      }
+      q -= lambda * into_unsafe;
+      if (first || better(q, best)) best = q, best_a = a, first = false;
+    }
+    const real change = std::abs(best - out.values[s]);
+    out.values[s] = best;
+    act[s] = best_a;
+    return change;
+  };
+  for (std::size_t k = 0; k + 1 < c.bounds.size(); ++k) {
+    const std::size_t first = c.bounds[k], last = c.bounds[k + 1];
+    if (last - first == 1) {
+      solve_one(c.order[first]);
+      out.sweeps = std::max<std::size_t>(out.sweeps, 1);
+      continue;
+    }
+    std::size_t sweeps = 0;
+    bool done = false;
+    while (sweeps < max_sweeps && !done) {
+      ++sweeps;
+      real change = 0.0;
+      for (std::size_t i = first; i < last; ++i) change = std::max(change, sweep_state(c.order[i]));
+      done = change <= tol * std::max(1.0, lambda);
+    }
+    if (!done) out.converged = false;
+    out.sweeps = std::max(out.sweeps, sweeps);
+  }
+  out.policy = deterministic_policy(std::move(act));
+  return out;
+}
+
+/// `evaluate_risk_reward` component by component: exact divisions on one-state components, a sparse
+/// LU of the component's rows on larger ones.
+template <Mdp M>
+policy_evaluation_result evaluate_ordered(const M& m, const randomised_policy& pi, const state_set& unsafe, real gamma,
+                                          const sparse_distribution& start, const mdp_components& c) {
+  const std::size_t n = m.num_states();
+  policy_evaluation_result out;
+  out.reward.assign(n, 0.0);
+  out.risk.assign(n, 0.0);
+  auto singular = [] {
+    return error({.message = "constrained synthesis: a policy's evaluation system I − γP is singular",
+                  .hint = "with discount 1 every policy must stop (reach an absorbing or unsafe state) with probability 1; "
+                          "set a discount below 1"});
+  };
+  std::vector<int> local(n, -1);
+  std::vector<Eigen::Triplet<real, int>> entries;
+  for (std::size_t k = 0; k + 1 < c.bounds.size(); ++k) {
+    const std::size_t first = c.bounds[k], last = c.bounds[k + 1];
+    if (last - first == 1) {
+      const state_index s = c.order[first];
+      real r = 0.0, u = 0.0, x = 0.0, y = 0.0, self = 0.0;
+      for (auto [a, w] : pi.distribution(s)) {
+        r += w * m.reward(s, a);
+        for (auto [t, p] : m.transition(s, a)) {
+          if (!(p > 0.0)) continue;
+          if (t == s) self += w * p;
+          else if (unsafe.contains(t)) u += w * p;
+          else x += w * p * out.reward[t], y += w * p * out.risk[t];
+        }
+      }
+      const real stay = gamma * self;
+      if (stay < 1.0) {
+        out.reward[s] = (r + gamma * x) / (1.0 - stay);
+        out.risk[s] = (u + gamma * y) / (1.0 - stay);
+      } else if (r != 0.0) {
+        throw singular();
+      }  // else absorbing with reward 0: value 0
+      continue;
+    }
+    // A cyclic component: (I − γP_CC)(x, y) = (r + γP_C,out x_out, u + γP_C,out y_out).
+    const auto size = static_cast<int>(last - first);
+    for (std::size_t i = first; i < last; ++i) local[c.order[i]] = static_cast<int>(i - first);
+    entries.clear();
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size, 2);
+    for (std::size_t i = first; i < last; ++i) {
+      const state_index s = c.order[i];
+      const int row = static_cast<int>(i - first);
+      real r = 0.0;
+      bool absorbing = gamma == 1.0;
+      for (auto [a, w] : pi.distribution(s)) {
+        r += w * m.reward(s, a);
+        for (auto [t, p] : m.transition(s, a))
+          if (p > 0.0 && t != s) absorbing = false;
+      }
+      entries.emplace_back(row, row, 1.0);
+      if (absorbing && r == 0.0) continue;
+      rhs(row, 0) = r;
+      for (auto [a, w] : pi.distribution(s))
+        for (auto [t, p] : m.transition(s, a)) {
+          if (!(p > 0.0)) continue;
+          if (unsafe.contains(t)) rhs(row, 1) += w * p;
+          else if (local[t] >= 0) entries.emplace_back(row, local[t], -gamma * w * p);
+          else rhs(row, 0) += gamma * w * p * out.reward[t], rhs(row, 1) += gamma * w * p * out.risk[t];
+        }
+    }
+    Eigen::SparseMatrix<real> a(size, size);
+    a.setFromTriplets(entries.begin(), entries.end());
+    a.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<real>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success) throw singular();
+    const Eigen::MatrixXd x = lu.solve(rhs);
+    for (std::size_t i = first; i < last; ++i) {
+      const state_index s = c.order[i];
+      out.reward[s] = x(static_cast<int>(i - first), 0);
+      out.risk[s] = x(static_cast<int>(i - first), 1);
+      local[s] = -1;
+    }
+  }
+  for (auto [s, p] : start) out.reward_at_start += p * out.reward[s], out.risk_at_start += p * out.risk[s];
+  return out;
+}
+
 }  // namespace detail
 
 /// Pmin(F unsafe) over the MDP (γ = 1), by interval iteration: states that can avoid `unsafe` forever
@@ -328,20 +592,32 @@ template <Mdp M>
     deterministic_policy policy;
     detail::policy_evaluation_result eval;
     real lambda = 0.0;
+    std::vector<real> values;  ///< of the relaxed problem, to warm-start the next one
   };
+  // Warm start (topological method): the relaxed values at a bracketing multiplier solved before;
+  // Gauss–Seidel converges to the same fixed point from any start, in fewer sweeps from a close one.
+
+  const bool ordered = o.method == constrained_method::topological;
+  const detail::mdp_components comps = ordered ? detail::components_of(m, unsafe) : detail::mdp_components{};
+  r.cyclic_components = comps.cyclic;
+  r.largest_component = comps.largest;
   std::vector<real> warm;
   auto relaxed = [&](real lambda) {
-    auto sol = detail::solve_relaxed(m, unsafe, lambda, gamma, o.precision, o.max_sweeps, nullptr, warm);
+    auto sol = ordered ? detail::solve_relaxed_ordered(m, unsafe, comps, lambda, gamma, o.precision, o.max_sweeps, nullptr, warm)
+                       : detail::solve_relaxed(m, unsafe, lambda, gamma, o.precision, o.max_sweeps, nullptr, {});
     ++r.relaxed_solves;
+    r.sweeps += sol.sweeps;
     if (!sol.converged) r.status = constrained_status::iteration_limit;
-    candidate c{std::move(sol.policy), {}, lambda};
+    candidate c{std::move(sol.policy), {}, lambda, ordered ? std::move(sol.values) : std::vector<real>{}};
     ++r.evaluations;
-    c.eval = detail::evaluate_risk_reward(m, randomised_policy(c.policy), unsafe, gamma, start);
+    c.eval = ordered ? detail::evaluate_ordered(m, randomised_policy(c.policy), unsafe, gamma, start, comps)
+                     : detail::evaluate_risk_reward(m, randomised_policy(c.policy), unsafe, gamma, start);
     return c;
   };
   auto evaluate = [&](const randomised_policy& p) {
     ++r.evaluations;
-    return detail::evaluate_risk_reward(m, p, unsafe, gamma, start);
+    return ordered ? detail::evaluate_ordered(m, p, unsafe, gamma, start, comps)
+                   : detail::evaluate_risk_reward(m, p, unsafe, gamma, start);
   };
   auto dual = [&](const candidate& c) { return c.eval.reward_at_start - c.lambda * (c.eval.risk_at_start - o.epsilon); };
   auto finish = [&](randomised_policy p) {
@@ -363,7 +639,6 @@ template <Mdp M>
   };
 
   candidate lo = relaxed(0.0);
-  warm = {};
   if (lo.eval.risk_at_start <= o.epsilon) {
     if (r.status != constrained_status::iteration_limit) r.status = constrained_status::unconstrained;
     r.feasible_policy = r.infeasible_policy = lo.policy;
@@ -382,6 +657,7 @@ template <Mdp M>
     for (action_index a = 0; a < m.num_actions(); ++a) scale = std::max(scale, std::abs(m.reward(s, a)));
   std::optional<candidate> hi;
   for (real lambda = scale; lambda < scale * 1e15; lambda *= 4) {
+    warm = lo.values;
     candidate c = relaxed(lambda);
     if (c.eval.risk_at_start <= o.epsilon) {
       hi = std::move(c);
@@ -395,8 +671,9 @@ template <Mdp M>
     hi = candidate{mr.policy, evaluate(randomised_policy(mr.policy)), std::numeric_limits<real>::infinity()};
   }
   for (std::size_t i = 0; i < o.max_bisections && std::isfinite(hi->lambda); ++i) {
-    if (hi->lambda - lo.lambda <= 1e-12 * hi->lambda) break;
+    if (hi->lambda - lo.lambda <= o.bisection_tolerance * hi->lambda) break;
     if (lo.policy == hi->policy) break;
+    warm = hi->values;
     candidate c = relaxed(lo.lambda + (hi->lambda - lo.lambda) / 2);
     if (c.eval.risk_at_start <= o.epsilon) hi = std::move(c);
     else lo = std::move(c);
@@ -455,9 +732,10 @@ template <Mdp M>
     q = denom != 0.0 ? (o.epsilon - r0) / denom : 0.0;
     if (!(q >= 0.0 && q <= 1.0)) q = 0.0;
   }
-  // Rounding may put risk(q) a hair above ε: bisect between 0 and q for a feasible q.
+  // Rounding may put risk(q) a hair above ε: bisect between 0 and q for a feasible q
+  // (a relative excess of 1e-12 is rounding, and accepted).
   real q_lo = 0.0, q_hi = q;
-  if (evaluate(mixed(q)).risk_at_start > o.epsilon) {
+  if (evaluate(mixed(q)).risk_at_start > o.epsilon * (1 + 1e-12)) {
     for (int i = 0; i < 60; ++i) {
       const real mid = q_lo + (q_hi - q_lo) / 2;
       if (evaluate(mixed(mid)).risk_at_start <= o.epsilon) q_lo = mid;
