@@ -179,3 +179,40 @@ TEST_CASE("constrained synthesis: bad input") {
   CHECK(d.status == constrained_status::unconstrained);
   CHECK(d.reward == doctest::Approx(1.0 / (1 - 0.81)).epsilon(1e-6));
 }
+
+TEST_CASE("constrained synthesis: the topological and the global methods give the hand-solved optima") {
+  for (auto method : {constrained_method::topological, constrained_method::global}) {
+    CAPTURE(static_cast<int>(method));
+    const auto r = solve_constrained(retry_model(), unsafe_of(3, {2}), {.epsilon = 0.1, .method = method});
+    CHECK(r.reward == doctest::Approx(2.25).epsilon(1e-9));
+    CHECK(r.checked_risk == doctest::Approx(0.1).epsilon(1e-9));
+    const auto t = solve_constrained(two_stage(), unsafe_of(5, {4}), {.epsilon = 0.05, .method = method});
+    CHECK(t.reward == doctest::Approx(5.5).epsilon(1e-9));
+    CHECK(t.checked_risk == doctest::Approx(0.05).epsilon(1e-9));
+    // A two-state cycle (one cyclic component) with a discount: reward 1/(1 − 0.9²).
+    sparse_mdp_builder b(2, 1);
+    b.add_transition(0, 0, 1, 1.0).add_transition(1, 0, 0, 1.0).set_reward(0, 0, 1.0);
+    const auto d = solve_constrained(std::move(b).build(), state_set(2), {.epsilon = 0.1, .discount = 0.9, .method = method});
+    CHECK(d.reward == doctest::Approx(1.0 / (1 - 0.81)).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("constrained synthesis: components of the MDP's graph, sinks first") {
+  // 0 → {1, 2}; 1 ↔ 2 (one cycle through both actions); 2 → 3; 3 absorbing; 4 unsafe, left out.
+  sparse_mdp_builder b(5, 2);
+  b.add_transition(0, 0, 1, 1.0).add_transition(0, 1, 2, 0.5).add_transition(0, 1, 4, 0.5);
+  b.add_transition(1, 0, 2, 1.0).add_transition(1, 1, 1, 1.0);
+  b.add_transition(2, 0, 1, 1.0).add_transition(2, 1, 3, 1.0);
+  for (state_index s : {3u, 4u})
+    for (action_index a : {0u, 1u}) b.add_transition(s, a, s, 1.0);
+  const sparse_mdp m = std::move(b).build();
+  const detail::mdp_components c = detail::components_of(m, unsafe_of(5, {4}));
+  REQUIRE(c.bounds.size() == 4);  // {3}, {1, 2}, {0}
+  CHECK(c.order.size() == 4);
+  CHECK(c.order[0] == 3);
+  CHECK(c.bounds[1] == 1);
+  CHECK(c.bounds[2] == 3);
+  CHECK(c.order[3] == 0);
+  CHECK(c.cyclic == 1);
+  CHECK(c.largest == 2);
+}
