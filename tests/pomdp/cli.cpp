@@ -1,6 +1,7 @@
 // `dtplan solve` and `dtplan simulate` on POMDPs end to end: exit status, JSON keys, a .pomdpx
 // input giving the bounds of the equivalent .pomdp, and a written .policy simulated against its
 // lower bound. Skipped when the dtplan tool has not been built next to the tests.
+#include "../cli_support.hpp"
 #include "../support.hpp"
 
 #include <dtplan/io/read_model.hpp>
@@ -13,32 +14,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <variant>
 
 namespace {
-std::filesystem::path tool() { return std::filesystem::path(DTPLAN_TEST_BINARY_DIR) / ".." / "bin" / "dtplan"; }
-
-struct run_result {
-  int status = -1;
-  std::string out;
-};
-
-run_result run(const std::string& arguments) {
-  run_result r;
-  const std::string command = tool().string() + " " + arguments + " 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using dtplan::test::quoted;
+using dtplan::test::run;
+using dtplan::test::run_result;
+using dtplan::test::tool;
 
 std::filesystem::path scratch_dir() {
   auto dir = std::filesystem::temp_directory_path() / ("dtplan-pomdp-cli-" + std::to_string(::getpid()));

@@ -1,6 +1,7 @@
 // `dtplan check` end to end: exit status (0 holds / query, 1 violated, 2 bad input, 3 undecided) and the JSON
 // summary, on PRISM's dice export and on a model + policy from tests/data/verify.
 // Skipped when the dtplan tool has not been built next to the tests.
+#include "../cli_support.hpp"
 #include "../support.hpp"
 
 #include <doctest/doctest.h>
@@ -9,30 +10,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
-std::filesystem::path tool() { return std::filesystem::path(DTPLAN_TEST_BINARY_DIR) / ".." / "bin" / "dtplan"; }
-
-struct run_result {
-  int status = -1;
-  std::string out;
-};
-
-run_result run(const std::string& arguments) {
-  run_result r;
-  const std::string command = tool().string() + " " + arguments + " 2>/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, got);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using dtplan::test::quoted;
+using dtplan::test::run;
+using dtplan::test::run_result;
+using dtplan::test::tool;
 }  // namespace
 
 TEST_CASE("dtplan check: PRISM files, exit status and JSON keys") {
