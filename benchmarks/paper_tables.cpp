@@ -11,7 +11,9 @@
 // for the policy planned at σ and for policies planned at one σ and checked at another, the
 // bounded probabilities P(F<=k unsafe) (Figure 7a's curves), and the induced DTMC's states,
 // transitions and build time beside Figure 7b. Writes DIR/paper_tables.json and
-// DIR/fig7a.csv (k, log10 k, sigma, p) for scripts/plot_safety.py, and the SARSOP-like solver's
+// DIR/fig7a.csv (k, log10 k, sigma, p) for scripts/plot_safety.py, the trade-off curve of
+// constrained synthesis (max reward s.t. P(F unsafe) <= eps, for a grid of eps) as DIR/tradeoff.csv
+// (sigma, epsilon, reward, risk, status) for scripts/plot_tradeoff.py, and the SARSOP-like solver's
 // bounds at b0 after every trial (time_s, trials, lower, upper) of the static-ball POMDP as
 // DIR/fig6_pomdp_static.bounds.csv, and of each --bounds-model file as DIR/STEM.bounds.csv, for
 // scripts/plot_pomdp_bounds.py. Not a Google Benchmark: one run, wall-clock seconds.
@@ -23,6 +25,7 @@
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 #include <dtplan/verify/check.hpp>
+#include <dtplan/verify/constrained.hpp>
 #include <dtplan/verify/induced_dtmc.hpp>
 
 #include <nlohmann/json.hpp>
@@ -331,8 +334,36 @@ int main(int argc, char** argv) {
     }
     (void)steps;
     std::printf("(paper: 140 states, 501 transitions for every sigma)\n");
+
+    // ---- The trade-off of constrained synthesis: the best expected reward (undiscounted, from the
+    // start) of a policy whose checked P(F unsafe) is at most epsilon.
+    std::printf("\nConstrained synthesis: max reward subject to P(F unsafe) <= epsilon (checked risk in brackets)\n%-8s",
+                "sigma");
+    const real tradeoff_epsilons[] = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5};
+    for (real e : tradeoff_epsilons) std::printf(" %16s", ("eps=" + std::to_string(e).substr(0, 4)).c_str());
+    std::printf("\n");
+    std::ofstream tradeoff(out / "tradeoff.csv");
+    tradeoff << "sigma,epsilon,reward,risk,status\n";
+    tradeoff.precision(10);
+    nlohmann::json jt = nlohmann::json::array();
+    for (const arm_model& a : arms) {
+      std::fprintf(stderr, "[paper_tables] trade-off curve, sigma %g\n", a.sigma);
+      const auto curve = tradeoff_curve(a.m, a.unsafe, tradeoff_epsilons);
+      std::printf("%-8g", a.sigma);
+      for (const tradeoff_point& pt : curve) {
+        char cell[32];
+        if (pt.status == constrained_status::infeasible) std::snprintf(cell, sizeof cell, "infeasible");
+        else std::snprintf(cell, sizeof cell, "%.3f [%.3f]", pt.reward, pt.risk);
+        std::printf(" %16s", cell);
+        tradeoff << a.sigma << ',' << pt.epsilon << ',' << pt.reward << ',' << pt.risk << ',' << to_string(pt.status)
+                 << '\n';
+        jt.push_back({{"sigma", a.sigma}, {"epsilon", pt.epsilon}, {"reward", pt.reward}, {"risk", pt.risk},
+                      {"status", to_string(pt.status)}});
+      }
+      std::printf("\n");
+    }
     nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
-                       {"figure7_cross", cross}, {"figure7b", j7b}};
+                       {"figure7_cross", cross}, {"figure7b", j7b}, {"tradeoff", jt}};
     std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
     for (const fs::path& model : bounds_models) {
       const sparse_pomdp pm = read_pomdp(model);
@@ -345,7 +376,8 @@ int main(int argc, char** argv) {
                   model.filename().string().c_str(), std::string(to_string(s.status)).c_str(), s.lower, s.upper,
                   s.iterations, s.time_s, file.string().c_str());
     }
-    std::printf("\nwritten: %s, %s\n", (out / "paper_tables.json").string().c_str(), (out / "fig7a.csv").string().c_str());
+    std::printf("\nwritten: %s, %s, %s\n", (out / "paper_tables.json").string().c_str(), (out / "fig7a.csv").string().c_str(),
+                (out / "tradeoff.csv").string().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "paper_tables: error: %s\n", e.what());
     return 2;

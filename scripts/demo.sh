@@ -59,6 +59,7 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
     fi
   done
   /usr/bin/python3 scripts/plot_safety.py "$out"
+  /usr/bin/python3 scripts/plot_tradeoff.py "$out"
   /usr/bin/python3 scripts/plot_pomdp_bounds.py "$out/pomdp_bounds" "$out/fig6_pomdp_static.bounds.csv" \
     "$out/tiger.bounds.csv"
 else

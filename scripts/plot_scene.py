@@ -4,8 +4,9 @@
 usage: /usr/bin/python3 scripts/plot_scene.py TRACES.csv CONFIG.json OUT_BASE [--episodes N]
 
 Draws, in the iCub simulator's world frame (metres; y up, z towards the robot): the workspace
-box, the ball's (noisy) trajectory, the hand's path, and the human forearm (ball to elbow) at
-every other step, for the first N recorded episodes (default 3; the first in full colour).
+box, the ball's (noisy) trajectory, the hand's path, the human forearm (ball to elbow) at
+every other step, the iCub arm (torso base, shoulder, elbow, wrist, hand; from the traces of the
+iCub agent) at every third step and the last, for the first N recorded episodes (default 3; the first in full colour).
 Writes OUT_BASE.png and OUT_BASE.svg.
 """
 import csv
@@ -74,6 +75,17 @@ def main(argv):
                             alpha=0.6 if last_step else 0.3, solid_capstyle="butt",
                             label="human forearm at the last step" if last_step
                             else ("human forearm (every 2nd step)" if k == 0 else None))
+                arm_points = sum(1 for key in rows[0] if key.startswith("arm") and key.endswith("_x"))
+                for k, r in enumerate(rows):
+                    last_step = k == len(rows) - 1
+                    if not arm_points or (k % 3 and not last_step):
+                        continue
+                    ax_ = [num(r[f"arm{m}_" + "xyz"[i]]) for m in range(arm_points)]
+                    ay_ = [num(r[f"arm{m}_" + "xyz"[j]]) for m in range(arm_points)]
+                    ax.plot(ax_, ay_, "o-", color="tab:purple", lw=3 if last_step else 1.5, ms=4,
+                            alpha=0.9 if last_step else 0.35,
+                            label="iCub arm at the last step (torso base, shoulder, elbow, wrist, hand)" if last_step
+                            else ("iCub arm (every 3rd step)" if k == 0 else None))
                 last = rows[-1]
                 d = num(last["human_distance"])
                 outcome = "grasp on" if last["grasp"] == "1" else "open hand"

@@ -236,3 +236,24 @@ TEST_CASE("the iCub agent: the hand is where forward kinematics puts the reached
   CHECK(far > 0.5);
   CHECK(far <= 1.0 - 0.02 + 1e-9);  // the palm centre is 0.98 m from the cylinder's surface
 }
+
+TEST_CASE("the iCub agent's skeleton: base to hand, rigid links of the published lengths") {
+  const icub_agent agent = make_icub_agent();
+  const agent_pose a = agent.reset({0.05, 0.60, 0.25});
+  const agent_pose b = agent.move(a, {-0.08, 0.58, 0.40});
+  const auto dist = [](const point<3>& x, const point<3>& y) { return std::sqrt(detail::distance2(x, y)); };
+  for (const agent_pose* p : {&a, &b}) {
+    const auto k = agent.skeleton(*p);
+    REQUIRE(k.size() == 5);
+    CHECK(dist(k.back(), p->hand) < 1e-9);
+    CHECK(dist(k[2], k[3]) == doctest::Approx(0.1373).epsilon(1e-9));  // forearm |d7| of the v1 arm (facts/icub.md)
+  }
+  // The upper arm is |d5| = 0.15228 m long, give or take the two 0.015 m elbow offsets; the base stays.
+  const auto ka = agent.skeleton(a), kb = agent.skeleton(b);
+  for (const auto* k : {&ka, &kb}) {
+    CHECK(dist((*k)[1], (*k)[2]) >= 0.15228 - 0.03);
+    CHECK(dist((*k)[1], (*k)[2]) <= 0.15228 + 0.03);
+  }
+  CHECK(dist(ka[0], kb[0]) < 1e-12);
+  CHECK(dist(ka[1], kb[1]) > 1e-4);  // the torso is free: the shoulder moves with it
+}

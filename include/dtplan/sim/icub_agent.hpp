@@ -34,6 +34,7 @@
 #include <numbers>
 #include <span>
 #include <utility>
+#include <vector>
 
 namespace dtplan {
 
@@ -66,6 +67,18 @@ class icub_agent {
   /// The arm reaching for `target` from its current posture.
   [[nodiscard]] agent_pose move(const agent_pose& from, const point<3>& target) const {
     return solve(target, joints_of(from), options_.ik);
+  }
+  /// The arm as a polyline in the task's frame, for drawing: torso base, shoulder, elbow, wrist,
+  /// hand (iKin frames 0, 5, 7, 8 and the end effector; the collision shapes span the same points).
+  [[nodiscard]] std::vector<point<3>> skeleton(const agent_pose& pose) const {
+    const auto f = forward_kinematics(chain_, joints_of(pose));
+    std::vector<point<3>> out;
+    for (const Eigen::Vector3d& x : {f.frame[0].translation(), f.frame[5].translation(), f.frame[7].translation(),
+                                     f.frame[8].translation(), f.end_effector.translation()}) {
+      const Eigen::Vector3d w = root_point_to_sim_world(x);
+      out.push_back({w.x(), w.y(), w.z()});
+    }
+    return out;
   }
   /// Signed distance between the arm's shapes and the human forearm (world frame), ≤ 0 in contact.
   [[nodiscard]] real human_distance(const agent_pose& pose, const cylinder& human) const {

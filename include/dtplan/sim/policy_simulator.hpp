@@ -89,6 +89,7 @@ struct trace_row {
   point<3> hand{};
   point<3> elbow{};                 ///< the human forearm's elbow end (NaN without a human)
   std::vector<real> joints{};       ///< the agent's joint vector (rad; empty for a point agent)
+  std::vector<point<3>> skeleton{}; ///< an articulated agent's polyline, base to hand (its `skeleton(pose)`)
   state_index state = 0;            ///< the discretised state the action was chosen in
   action_index action = 0;          ///< the action taken in this step (the start row: none, 0)
   bool grasp = false;
@@ -188,6 +189,7 @@ template <class Task, class Agent, class Policy>
     trace_row row{.episode = episode, .step = step, .time = static_cast<real>(step) * o.time_step, .ball = ball,
                   .hand = pose.hand, .elbow = {}, .joints = pose.joints, .state = s, .action = a, .grasp = grasp,
                   .human_distance = d, .reach_error = pose.reach_error};
+    if constexpr (requires { agent.skeleton(pose); }) row.skeleton = agent.skeleton(pose);
     if (human) {
       const cylinder c = forearm(ball, step);
       row.elbow = {c.b.x(), c.b.y(), c.b.z()};
