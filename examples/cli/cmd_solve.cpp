@@ -3,7 +3,7 @@
 //   dtplan solve MODEL --mdp [--algorithm vi|gs|topological|pi|mpi] [--epsilon E] [--discount G]
 //                [--timeout S] [--values OUT.csv] [--policy OUT] [--json] [--progress]
 //   dtplan solve MODEL [--algorithm sarsop|pbvi|qmdp|fib] [--precision P] [--timeout S]
-//                [--policy OUT.policy] [--json]                         (a POMDP, without --mdp)
+//                [--horizon H] [--policy OUT.policy] [--json]           (a POMDP, without --mdp)
 //
 // An .mdp file is always solved as an MDP; a .pomdp file with --mdp is solved as its underlying MDP
 // (observations ignored). vi: Jacobi value iteration with McQueen bounds; gs: Gauss–Seidel; topological:
@@ -56,6 +56,9 @@ std::ofstream open_output(const std::string& path) {
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 int solve_mdp(const solve_request& req, const sparse_mdp& m) {
+  if (req.horizon)
+    throw error({.message = "--horizon is a POMDP option (sarsop, pbvi)",
+                 .hint = "the MDP solvers solve the discounted infinite-horizon problem"});
   const std::string algorithm = req.algorithm.empty() ? "vi" : req.algorithm;
   const real epsilon = req.epsilon.value_or(1e-6);
   stop_criteria stop;
@@ -140,6 +143,9 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
 int run(const solve_request& req) {
   if (!req.mdp && is_pomdp_algorithm(req.algorithm) == false && !req.algorithm.empty() && req.precision)
     throw error({.message = "--precision is a POMDP option", .hint = "use --epsilon for MDP algorithms"});
+  if (req.horizon && (req.mdp || (!req.algorithm.empty() && !is_pomdp_algorithm(req.algorithm))))
+    throw error({.message = "--horizon is a POMDP option (sarsop, pbvi)",
+                 .hint = "the MDP solvers solve the discounted infinite-horizon problem"});
   auto model = read_model(req.model_path);
   if (auto* pomdp = std::get_if<sparse_pomdp>(&model)) {
     const bool mdp_algorithm = !req.algorithm.empty() && !is_pomdp_algorithm(req.algorithm);
@@ -168,6 +174,10 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--epsilon", req->epsilon, "MDP: guaranteed |V - V*| <= E (default 1e-6)");
        cmd->add_option("--precision", req->precision, "POMDP: target bound gap at the start belief");
        cmd->add_option("--discount", req->discount, "override the model's discount");
+       cmd->add_option("--horizon", req->horizon,
+                       "POMDP: solve the H-step problem (sarsop: on the model unrolled over H steps, whose policy "
+                       "--policy writes; pbvi: H backups); also how an undiscounted model without an absorbing goal "
+                       "is solved");
        cmd->add_option("--timeout", req->timeout_s, "wall-clock limit in seconds");
        cmd->add_option("--values", req->values_path, "write state,value,action rows (MDP)");
        cmd->add_option("--policy", req->policy_path, "write the policy (MDP: state,action rows; POMDP: .policy)");

@@ -1,20 +1,23 @@
 // The POMDP path of `dtplan solve` (the subcommand and its flags are in cmd_solve.cpp):
 //
 //   dtplan solve MODEL.pomdp [--algorithm sarsop|pbvi|qmdp|fib] [--precision P] [--timeout S]
-//                [--discount G] [--policy OUT.policy] [--json] [--progress]
+//                [--discount G] [--horizon H] [--policy OUT.policy] [--json] [--progress]
 //
 // sarsop (default): the SARSOP-like solver, to the gap P at the start belief (default 1e-3);
 // pbvi: point-based value iteration; qmdp / fib: the Q-table bounds, written as one alpha vector
 // per action (their `lower` is the blind-policy bound, a value some simple policy achieves).
 // --progress prints SARSOP-style lines on stderr about once a second. An undiscounted model
 // (discount 1) is solved by sarsop when an absorbing goal makes its total reward finite, and is
-// otherwise refused with the reason (and by the other algorithms), unless --discount gives one below 1.
+// otherwise refused with the reason (and by the other algorithms), unless --discount gives one below 1
+// or --horizon H a finite horizon: sarsop then solves the model unrolled over H steps
+// (model/unroll_horizon.hpp; the policy written is that model's), pbvi does H backups.
 #include "command.hpp"
 #include "solve_request.hpp"
 
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/appl_policy.hpp>
 #include <dtplan/io/read_model.hpp>
+#include <dtplan/model/unroll_horizon.hpp>
 #include <dtplan/solver/pbvi.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
 #include <dtplan/solver/sarsop.hpp>
@@ -59,8 +62,16 @@ int solve_pomdp(const solve_request& req) {
   const double timeout = req.timeout_s.value_or(std::numeric_limits<double>::infinity());
   if (!(timeout > 0.0))
     throw error({.message = "invalid --timeout", .expected = "a positive number of seconds", .found = std::to_string(timeout)});
+  if (req.horizon && *req.horizon == 0)
+    throw error({.message = "invalid --horizon", .expected = "a positive number of steps", .found = "0"});
+  if (req.horizon && algorithm != "sarsop" && algorithm != "pbvi")
+    throw error({.message = "--horizon is for sarsop and pbvi", .found = algorithm,
+                 .hint = "qmdp and fib give infinite-horizon bounds"});
   // SARSOP solves undiscounted models with an absorbing goal and refuses the others itself.
-  if (algorithm != "sarsop") require_discounted(m, algorithm);
+  if (algorithm != "sarsop" && !req.horizon) require_discounted(m, algorithm);
+  // SARSOP solves the H-step problem as the model unrolled over H steps (an absorbing end).
+  const sparse_pomdp unrolled = req.horizon && algorithm == "sarsop" ? unroll_horizon(m, *req.horizon) : sparse_pomdp{};
+  const sparse_pomdp& solved = req.horizon && algorithm == "sarsop" ? unrolled : m;
 
   progress_callback progress;
   if (req.progress) {
@@ -70,9 +81,11 @@ int solve_pomdp(const solve_request& req) {
 
   point_based_result r;
   if (algorithm == "sarsop") {
-    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .progress_interval_s = 1.0, .progress = progress}, m);
+    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .progress_interval_s = 1.0, .progress = progress},
+              solved);
   } else if (algorithm == "pbvi") {
-    r = solve(pbvi{.precision = precision, .timeout_s = timeout, .progress = progress}, m);
+    r = solve(pbvi{.horizon = req.horizon.value_or(0), .precision = precision, .timeout_s = timeout, .progress = progress},
+              m);
   } else if (algorithm == "qmdp" || algorithm == "fib") {
     stopwatch clock;
     const q_bound q = algorithm == "qmdp" ? qmdp_upper_bound(m) : fib_upper_bound(m);
@@ -112,12 +125,22 @@ int solve_pomdp(const solve_request& req) {
                      {"iterations", r.iterations},
                      {"beliefs", r.beliefs},
                      {"upper_points", r.upper_points}};
+    if (req.horizon) {
+      j["horizon"] = *req.horizon;
+      if (algorithm == "sarsop") j["unrolled_states"] = solved.num_states();
+    }
     std::cout << j.dump(2) << '\n';
   } else {
     std::printf("%s: %u states, %u actions, %u observations, discount %g\n", req.model_path.c_str(), m.num_states(),
                 m.num_actions(), m.num_observations(), m.discount());
     std::printf("%s: %s in %.3f s (%zu iterations, %zu backups, %zu alpha vectors)\n", algorithm.c_str(),
                 std::string(to_string(r.status)).c_str(), r.time_s, r.iterations, r.backups, r.policy.size());
+    if (req.horizon)
+      std::printf("the %zu-step problem%s\n", *req.horizon,
+                  algorithm == "sarsop" ? (", solved on the model unrolled over the steps (" +
+                                           std::to_string(solved.num_states()) + " states; the policy's states are "
+                                           "(s, t) = t*|S| + s, then the end)").c_str()
+                                        : "");
     std::printf("bounds at the start belief: [%.10g, %.10g], gap %.6g\n", r.lower, r.upper, r.upper - r.lower);
   }
   return cli::ok;

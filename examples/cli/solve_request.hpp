@@ -12,6 +12,7 @@
 //   }, true);
 //
 // Fields are only ever added to this struct, never removed or changed in meaning.
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@ struct solve_request {
   std::string policy_path;            ///< --policy OUT; empty: not written
   bool json = false;                  ///< --json: one JSON summary on stdout instead of text
   bool progress = false;              ///< --progress: progress lines on stderr
+  std::optional<std::size_t> horizon; ///< --horizon H: POMDP, solve the H-step problem (sarsop, pbvi)
 };
 
 /// The POMDP solver entry point; empty until solve_pomdp.cpp sets it.

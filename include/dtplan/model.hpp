@@ -14,3 +14,4 @@
 #include <dtplan/model/task_mdp.hpp>
 #include <dtplan/model/task_pomdp.hpp>
 #include <dtplan/model/task_state.hpp>
+#include <dtplan/model/unroll_horizon.hpp>

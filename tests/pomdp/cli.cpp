@@ -3,6 +3,7 @@
 // lower bound. Skipped when the dtplan tool has not been built next to the tests.
 #include "../cli_support.hpp"
 #include "../support.hpp"
+#include "problems.hpp"
 
 #include <dtplan/io/read_model.hpp>
 #include <dtplan/solver/sarsop.hpp>
@@ -76,6 +77,30 @@ TEST_CASE("dtplan solve on a POMDP: JSON keys, .pomdpx input, exit statuses") {
   CHECK(run("solve /nonexistent.pomdp").status == 2);
   // Undiscounted tiger has no absorbing goal: refused (exit 2), never an abort.
   CHECK(run("solve " + quoted(tiger) + " --discount 1").status == 2);
+  // ... but with a horizon it is solved: the 3-step value, by exhaustive belief-space VI.
+  {
+    const auto& tm = std::get<dtplan::sparse_pomdp>(m);
+    const auto undiscounted = dtplan::test::tiger(1.0);
+    REQUIRE(undiscounted.num_states() == tm.num_states());
+    for (dtplan::state_index s = 0; s < 2; ++s)
+      for (dtplan::action_index a = 0; a < 3; ++a) REQUIRE(undiscounted.reward(s, a) == tm.reward(s, a));
+    dtplan::test::exhaustive_solver exact(undiscounted);
+    const double v3 = exact.value(dtplan::test::dense(dtplan::initial_belief(undiscounted), 2), 3);
+    for (const char* alg : {"sarsop", "pbvi"}) {
+      CAPTURE(alg);
+      const run_result h = run("solve " + quoted(tiger) + " --discount 1 --horizon 3 --precision 1e-7 --algorithm " +
+                               alg + " --json");
+      REQUIRE(h.status == 0);
+      const auto jh = nlohmann::json::parse(h.out);
+      CHECK(jh["horizon"] == 3);
+      CHECK(jh["lower"].get<double>() <= v3 + 1e-9);
+      CHECK(jh["upper"].get<double>() >= v3 - 1e-9);
+      CHECK(jh["lower"].get<double>() == doctest::Approx(v3).epsilon(1e-6));
+    }
+    CHECK(run("solve " + quoted(tiger) + " --horizon 0").status == 2);
+    CHECK(run("solve " + quoted(tiger) + " --horizon 3 --algorithm qmdp").status == 2);
+    CHECK(run("solve " + quoted(tiger) + " --horizon 3 --mdp").status == 2);
+  }
   std::filesystem::remove_all(dir);
 }
 

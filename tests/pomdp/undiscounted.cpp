@@ -4,6 +4,8 @@
 #include "problems.hpp"
 
 #include <dtplan/io/cassandra.hpp>
+#include <dtplan/model/check_model.hpp>
+#include <dtplan/model/unroll_horizon.hpp>
 #include <dtplan/solver/pomdp_evaluation.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/undiscounted_pomdp.hpp>
@@ -178,4 +180,31 @@ TEST_CASE("SARSOP on the undiscounted benchmark files with an absorbing goal") {
     CHECK_FALSE(analyse_undiscounted(m).solvable);
     CHECK_THROWS_AS((void)solve(sarsop{}, m), error);
   }
+}
+
+TEST_CASE("a finite horizon given by the user: SARSOP on the unrolled model brackets the exhaustive H-step value") {
+  for (real g : {1.0, 0.95}) {
+    const auto m = test::tiger(g);
+    test::exhaustive_solver exact(m);
+    for (std::size_t h : {1u, 2u, 3u, 6u}) {
+      CAPTURE(g);
+      CAPTURE(h);
+      const sparse_pomdp u = unroll_horizon(m, h);
+      CHECK(u.num_states() == h * m.num_states() + 1);
+      CHECK(check_model(u).ok());
+      const real v = exact.value(test::dense(initial_belief(m), m.num_states()), h);
+      const auto r = solve(sarsop{.precision = 1e-6}, u);
+      CHECK(r.status == solver_status::gap_reached);
+      CHECK(r.lower <= v + 1e-9);
+      CHECK(r.upper >= v - 1e-9);
+      CHECK(r.upper - r.lower <= 1e-6);
+    }
+  }
+  // Hand-solved undiscounted tiger: one step, listen (−1); two, listen twice (−2): one listen
+  // leaves 0.85, where opening is worth 0.85·10 − 0.15·100 = −6.5.
+  const auto t = test::tiger(1.0);
+  CHECK(solve(sarsop{.precision = 1e-9}, unroll_horizon(t, 1)).lower == doctest::Approx(-1.0).epsilon(1e-9));
+  CHECK(solve(sarsop{.precision = 1e-9}, unroll_horizon(t, 2)).lower == doctest::Approx(-2.0).epsilon(1e-9));
+  CHECK_THROWS_AS((void)unroll_horizon(t, 0), error);
+  CHECK_THROWS_AS((void)unroll_horizon(t, std::size_t{1} << 31), error);
 }
