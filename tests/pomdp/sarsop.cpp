@@ -50,6 +50,22 @@ TEST_CASE("SARSOP on random POMDPs brackets exhaustive finite-horizon VI") {
   }
 }
 
+TEST_CASE("SARSOP with leaf beliefs dropped and recomputed: the same bounds, still sound") {
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    CAPTURE(seed);
+    const auto m = test::random_pomdp(6, 3, 4, 0.9, seed);
+    test::exhaustive_solver exact(m);
+    const auto [lo, hi] = exact.bracket(dense(initial_belief(m), 6), 6);
+    const auto kept = solve(sarsop{.precision = 1e-12, .stop = iteration_limit{60}}, m);
+    const auto dropped = solve(sarsop{.precision = 1e-12, .stop = iteration_limit{60}, .leaf_belief_budget_mb = 0.0}, m);
+    CHECK(dropped.iterations == kept.iterations);
+    CHECK(dropped.lower == doctest::Approx(kept.lower).epsilon(1e-9));
+    CHECK(dropped.upper == doctest::Approx(kept.upper).epsilon(1e-9));
+    CHECK(dropped.lower <= hi + 1e-9);
+    CHECK(dropped.upper >= lo - 1e-9);
+  }
+}
+
 TEST_CASE("a fully observable POMDP gives the MDP's value") {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     CAPTURE(seed);

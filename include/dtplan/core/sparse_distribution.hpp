@@ -140,6 +140,12 @@ class sparse_distribution {
     }
   }
 
+  /// Room for `n` entries: a distribution built with `add` then holds exactly what it needs.
+  void reserve(std::size_t n) {
+    indices_.reserve(n);
+    probabilities_.reserve(n);
+  }
+
   /// Removes entries whose probability is exactly zero.
   void prune_zeros() {
     std::size_t out = 0;

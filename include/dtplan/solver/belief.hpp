@@ -105,6 +105,7 @@ class belief_updater {
       real total = 0.0;
       for (const auto& e : bucket) total += e.probability;
       belief next;
+      next.reserve(bucket.size());  // exact: the tree keeps these beliefs, so no growth slack
       for (const auto& e : bucket) next.add(e.index, e.probability / total);
       out.push_back({o, total, std::move(next)});
       bucket.clear();

@@ -65,6 +65,12 @@ struct sarsop {
   /// max_depth along beliefs that converge but never repeat; ε ρ^{-t} with this ρ stops them (a
   /// sampling heuristic only: the bounds stay sound whatever it is).
   real undiscounted_depth_factor = 0.95;
+  /// Memory for the beliefs of nodes never expanded (most of the tree: |A|·|O| children per
+  /// expanded node). Beyond it, the leaf beliefs a trial creates or recomputes are dropped when the
+  /// trial ends and recomputed from their parent's when a backup needs them: memory stays near
+  /// this plus the expanded beliefs, for the recomputation time. Infinity keeps every belief; the
+  /// bounds do not depend on it.
+  double leaf_belief_budget_mb = 64.0;
   double progress_interval_s = 1.0;       ///< seconds between progress reports (stage "sarsop")
   progress_callback progress{};
   bound_options bounds{};                 ///< for the blind, QMDP and FIB initial bounds
@@ -180,8 +186,12 @@ class sarsop_engine {
     real reward = 0.0;  ///< R(b, a)
     std::vector<child> children;
   };
+  static constexpr std::uint32_t no_parent = ~std::uint32_t{0};
   struct node {
-    belief b;
+    belief b;                     ///< empty while dropped (`keep_leaf_beliefs` false): see belief_of
+    std::uint32_t parent = no_parent;  ///< the expanded node it was first reached from, by (action, observation)
+    action_index via_action = 0;
+    observation_index via_observation = 0;
     std::vector<branch> branches;  ///< per action, once expanded
     real lower = 0.0, upper = 0.0;
     std::uint64_t lower_epoch = ~std::uint64_t{0};
@@ -220,16 +230,75 @@ class sarsop_engine {
     return true;
   }
 
-  std::uint32_t node_for(belief b) {
+  std::uint32_t node_for(belief b, std::uint32_t parent = no_parent, action_index a = 0, observation_index o = 0) {
     const auto h = hash_belief(b);
     auto& bucket = index_[h];
     for (auto id : bucket)
-      if (same_belief(nodes_[id].b, b)) return id;
+      if (same_belief(belief_of(id), b)) return id;
     const auto id = static_cast<std::uint32_t>(nodes_.size());
     nodes_.push_back(node{});
     nodes_.back().b = std::move(b);
+    nodes_.back().parent = parent;
+    nodes_.back().via_action = a;
+    nodes_.back().via_observation = o;
+    note_materialised(id);
     bucket.push_back(id);
     return id;
+  }
+
+  /// The node's belief, recomputed from its parent's when it was dropped (parents are expanded
+  /// nodes, whose beliefs are kept).
+  const belief& belief_of(std::uint32_t id) {
+    node& n = nodes_[id];
+    if (!n.b.empty() || n.parent == no_parent) return n.b;
+    auto b = updater_.try_update(nodes_[n.parent].b, n.via_action, n.via_observation);
+    if (!b) throw error("SARSOP: a dropped belief could not be recomputed from its parent (rounding?)");
+    n.b = std::move(*b);
+    note_materialised(id);
+    return n.b;
+  }
+
+  /// Recomputes, with one belief update of the parent, the dropped beliefs among a branch's children.
+  void materialise_branch(std::uint32_t id, std::size_t a) {
+    if (!dropping_) return;
+    const branch& br = nodes_[id].branches[a];
+    bool missing = false;
+    for (const auto& c : br.children) missing = missing || nodes_[c.node].b.empty();
+    if (!missing) return;
+    updater_.successors(nodes_[id].b, static_cast<action_index>(a), successors_);
+    std::size_t k = 0;
+    for (const auto& c : br.children) {
+      while (k < successors_.size() && successors_[k].observation < c.observation) ++k;
+      node& n = nodes_[c.node];
+      if (n.b.empty() && k < successors_.size() && successors_[k].observation == c.observation) {
+        n.b = std::move(successors_[k].next);
+        note_materialised(c.node);
+      }
+    }
+  }
+
+  static double belief_bytes(const belief& b) {
+    return static_cast<double>(b.size() * (sizeof(state_index) + sizeof(real)));
+  }
+  void note_materialised(std::uint32_t id) {
+    if (!std::isfinite(opt_.leaf_belief_budget_mb)) return;
+    materialised_.push_back(id);
+    held_bytes_ += belief_bytes(nodes_[id].b);
+  }
+
+  /// Once the beliefs created since the budget was last under are over it: drops those a trial
+  /// created or recomputed, except the expanded nodes'. Under it, they are kept for good.
+  void drop_leaf_beliefs() {
+    if (!dropping_ && held_bytes_ > opt_.leaf_belief_budget_mb * 1048576.0) dropping_ = true;
+    if (dropping_)
+      for (std::uint32_t id : materialised_) {
+        node& n = nodes_[id];
+        if (n.branches.empty() && n.parent != no_parent && !n.b.empty()) {
+          held_bytes_ -= belief_bytes(n.b);
+          n.b = belief{};  // frees the storage
+        }
+      }
+    materialised_.clear();
   }
 
   real lower(std::uint32_t id) {
@@ -239,6 +308,7 @@ class sarsop_engine {
       n.lower_checked = 0;
       n.lower = -std::numeric_limits<real>::infinity();
     }
+    if (n.lower_checked < alphas_.size()) (void)belief_of(id);
     for (std::size_t k = n.lower_checked; k < alphas_.size(); ++k) {
       const real v = alphas_[k].dot(n.b);
       if (v > n.lower) n.lower = v, n.best_alpha = static_cast<std::uint32_t>(k);
@@ -250,6 +320,7 @@ class sarsop_engine {
   // Points are only appended between epochs, so a cached U(b) folds in the new ones only.
   real upper(std::uint32_t id) {
     node& n = nodes_[id];
+    if (n.upper_epoch != upper_.epoch() || n.upper_checked < upper_.num_points()) (void)belief_of(id);
     if (n.upper_epoch != upper_.epoch()) {
       n.upper = upper_.base_value(n.b);
       n.upper_epoch = upper_.epoch();
@@ -264,6 +335,7 @@ class sarsop_engine {
 
   void expand(std::uint32_t id) {
     if (!nodes_[id].branches.empty()) return;
+    (void)belief_of(id);
     ++expanded_;
     const std::size_t na = m_.num_actions();
     std::vector<branch> branches(na);
@@ -273,7 +345,7 @@ class sarsop_engine {
       branches[a].reward = r;
       updater_.successors(nodes_[id].b, static_cast<action_index>(a), successors_);
       for (auto& sc : successors_) {
-        const auto c = node_for(std::move(sc.next));
+        const auto c = node_for(std::move(sc.next), id, static_cast<action_index>(a), sc.observation);
         branches[a].children.push_back({sc.observation, sc.probability, c});
       }
     }
@@ -281,12 +353,14 @@ class sarsop_engine {
   }
 
   real q_lower(std::uint32_t id, std::size_t a) {
+    materialise_branch(id, a);
     const branch& br = nodes_[id].branches[a];
     real v = 0.0;
     for (const auto& c : br.children) v += c.probability * lower(c.node);
     return br.reward + gamma_ * v;
   }
   real q_upper(std::uint32_t id, std::size_t a) {
+    materialise_branch(id, a);
     const branch& br = nodes_[id].branches[a];
     real v = 0.0;
     for (const auto& c : br.children) v += c.probability * upper(c.node);
@@ -347,6 +421,7 @@ class sarsop_engine {
       backup_upper(*it);
       ++backups_;
     }
+    drop_leaf_beliefs();
   }
 
   /// max_a Q_L(b, a) and its action. Q_L(b, a) ≤ Q_U(b, a), so actions are tried by decreasing Q_U
@@ -457,6 +532,9 @@ class sarsop_engine {
   std::vector<std::uint32_t> alpha_for_obs_;
   std::vector<real> qu_;
   std::vector<std::uint32_t> order_;
+  std::vector<std::uint32_t> materialised_;  ///< beliefs present now that drop_leaf_beliefs may drop
+  double held_bytes_ = 0.0;  ///< bytes of the beliefs counted by note_materialised and not dropped
+  bool dropping_ = false;
 };
 
 }  // namespace detail
