@@ -73,8 +73,10 @@ class icub_agent {
   [[nodiscard]] std::vector<point<3>> skeleton(const agent_pose& pose) const {
     const auto f = forward_kinematics(chain_, joints_of(pose));
     std::vector<point<3>> out;
-    for (const Eigen::Vector3d& x : {f.frame[0].translation(), f.frame[5].translation(), f.frame[7].translation(),
-                                     f.frame[8].translation(), f.end_effector.translation()}) {
+    const std::array<Eigen::Vector3d, 5> joints{f.frame[0].translation(), f.frame[5].translation(),
+                                                f.frame[7].translation(), f.frame[8].translation(),
+                                                f.end_effector.translation()};
+    for (const Eigen::Vector3d& x : joints) {
       const Eigen::Vector3d w = root_point_to_sim_world(x);
       out.push_back({w.x(), w.y(), w.z()});
     }
