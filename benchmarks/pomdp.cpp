@@ -6,7 +6,8 @@
 // - files SARSOP solved to its default precision: dtplan runs to SARSOP's *final gap*, and the
 //   counters give dtplan's time, SARSOP's CPU time (facts/sarsop.md) and their ratio;
 // - files where SARSOP timed out: dtplan runs for SARSOP's budget (or DTPLAN_POMDP_BUDGET seconds
-//   if smaller) and the counters give both gaps and their ratio (< 1: dtplan is tighter).
+//   if smaller) and the counters give both gaps and their ratio (< 1: dtplan is tighter), and
+//   dtplan's gap at half the budget.
 // Counters also give the bounds, consistency with SARSOP's (1 = dtplan's L ≤ SARSOP's U and
 // dtplan's U ≥ SARSOP's L, within 1e-6 plus the table's rounding) and the peak resident memory
 // of the process so far (run one model per process with --benchmark_filter for per-model figures;
@@ -14,7 +15,7 @@
 //
 //   build/pomdp-bench/benchmarks/bench_pomdp --benchmark_filter='network'
 //   DTPLAN_POMDP_BUDGET=10 build/pomdp-bench/benchmarks/bench_pomdp
-#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/read_model.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/static_ball.hpp>
 #include <dtplan/solver/sarsop.hpp>
@@ -26,6 +27,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <variant>
 
 namespace {
 
@@ -79,6 +81,9 @@ constexpr sarsop_row rows[] = {
     {"rocksample-zmdp/RockSample_7_8.pomdp", 60, 64.54, 20.3879, 25.3244, true, 393},
     {"sarsop/Hallway.pomdp", 60, 60.22, 0.993717, 1.20639, true, 147},
     {"sarsop/TagAvoid.pomdp", 60, 60.54, -6.20107, -1.93024, true, 73},
+    {"sarsop-pomdpx/Hallway.pomdpx", 30, 30.01, 0.98743, 1.20947, true, 107},
+    {"sarsop-pomdpx/TagAvoid.pomdpx", 30, 30.01, -5.95855, -2.66256, true, 107},
+    {"sarsop-pomdpx/RockSample_7_8.pomdpx", 60, 60.39, 21.1251, 24.5356, true, 431},
 };
 
 double peak_rss_mb() {
@@ -101,16 +106,26 @@ void bm_sarsop_file(benchmark::State& state, const sarsop_row& row) {
     return;
   }
   stopwatch load;
-  const sparse_pomdp m = read_pomdp(path);
+  auto model = read_model(path);
+  const sparse_pomdp m = std::get<sparse_pomdp>(std::move(model));
   const double load_s = load.seconds();
   const double sarsop_gap = row.upper - row.lower;
   point_based_result r;
+  double half_gap = NAN;
   for (auto _ : state) {
     // SARSOP's final gap as the target where it converged (its printed gap, at least 1e-12);
     // its budget where it timed out.
     const real precision = row.timed_out ? 0.0 : std::max(sarsop_gap, 1e-12);
     const double budget = std::min(row.timed_out ? row.budget_s : 2.0 * row.budget_s, budget_cap());
-    r = solve(sarsop{.precision = precision, .timeout_s = budget, .cpu_time = true}, m);
+    // The bounds at half the budget too, from the progress reports (every 0.1 s).
+    r = solve(sarsop{.precision = precision,
+                     .timeout_s = budget,
+                     .cpu_time = true,
+                     .progress_interval_s = 0.1,
+                     .progress = [&](const progress_report& p) {
+                       if (p.elapsed_s <= budget / 2) half_gap = p.upper - p.lower;
+                     }},
+              m);
     benchmark::DoNotOptimize(r.lower);
   }
   const bool consistent = r.lower <= row.upper + 1e-6 + rounding(row.upper) &&
@@ -125,6 +140,7 @@ void bm_sarsop_file(benchmark::State& state, const sarsop_row& row) {
   state.counters["gap"] = r.gap();
   state.counters["sarsop_gap"] = sarsop_gap;
   state.counters["gap_ratio"] = sarsop_gap > 0 ? r.gap() / sarsop_gap : 0.0;
+  state.counters["gap_at_half_budget"] = half_gap;
   state.counters["consistent"] = consistent ? 1.0 : 0.0;
   state.counters["reached"] = (!row.timed_out && r.gap() <= sarsop_gap + 1e-12) || (row.timed_out && r.gap() <= sarsop_gap) ? 1.0 : 0.0;
   state.counters["alphas"] = static_cast<double>(r.policy.size());

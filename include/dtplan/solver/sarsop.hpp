@@ -14,9 +14,12 @@
 ///   levels L′, U′ propagated down the path (predicted value V̂ = U(b): no binning
 ///   predictor). ε is `trial_improvement` × the current gap at b0 (as in APPL/ZMDP).
 /// - Backups of both bounds at every node of the path, deepest first.
-/// - Pruning: alpha vectors that are not the best at any sampled belief (with `delta` > 0: that are
-///   δ-dominated at every sampled belief) are removed when Γ has grown by `prune_growth`; dominated
-///   sawtooth points likewise.
+/// - Pruning: alpha vectors that are not the best at any expanded belief, nor at a child of one
+///   under its best lower-bound action (with `delta` > 0: that are δ-dominated at every expanded
+///   belief) are removed when Γ has grown by `prune_growth`; dominated sawtooth points likewise.
+///   The children count because their best vectors are what the backups at their parents combine:
+///   pruning by the expanded beliefs alone stalled the lower bound (aloha.10 at 531.99 where SARSOP
+///   reaches 535.04); keeping every leaf's best vector too grew Γ and slowed RockSample.
 /// - Undiscounted models (γ = 1) with an absorbing goal start from the bounds of
 ///   `undiscounted_pomdp.hpp` (blind policies that absorb, FIB iterated down from the MDP's V*);
 ///   the others are refused with the reason (`require_finite_total_reward`).
@@ -197,6 +200,7 @@ class sarsop_engine {
     std::uint64_t lower_epoch = ~std::uint64_t{0};
     std::size_t lower_checked = 0;  ///< alphas_[0 .. lower_checked) scanned in this epoch
     std::uint32_t best_alpha = 0;
+    std::uint32_t lower_action = ~std::uint32_t{0};  ///< the action of the last lower backup here
     std::uint64_t upper_epoch = ~std::uint64_t{0};
     std::size_t upper_checked = 0;  ///< sawtooth points [0 .. upper_checked) folded in this epoch
   };
@@ -450,6 +454,7 @@ class sarsop_engine {
     const real current = lower(id);
     for (std::size_t a = 0; a < na; ++a) qu_[a] = q_upper(id, a);
     const auto [best_a, best_v] = best_q_lower(id);
+    nodes_[id].lower_action = static_cast<std::uint32_t>(best_a);
     if (!(best_v > current + 1e-12 * (1.0 + std::abs(current)))) return;
     // α_{a,o}: the best vector at each successor; at impossible observations any vector
     // will do (it weighs only states outside the support), so take the one best at b.
@@ -471,7 +476,8 @@ class sarsop_engine {
       (void)upper_.add(nodes_[id].b, best);
   }
 
-  /// Keeps the vectors that are best at some expanded belief (and the root's), and with δ > 0 those
+  /// Keeps the vectors that are best at some expanded belief (and the root's) or, as last computed,
+  /// at a child under its best lower-bound action, and with δ > 0 those
   /// not δ-dominated there: α_best dominates α on the ball {b′ : ‖b′ − b‖₁ ≤ δ} when
   /// (α_best − α)·b ≥ δ/2 · span(α_best − α), since moving δ/2 of mass changes the difference by at
   /// most that. span(α_best − α) ≤ span(α_best) + span(α) screens most pairs without an O(|S|) pass.
@@ -489,6 +495,13 @@ class sarsop_engine {
     }
     for (std::uint32_t id = 0; id < nodes_.size(); ++id) {
       if (nodes_[id].branches.empty() && id != root_) continue;
+      // The children's best vectors under the node's best action are what its backups combine:
+      // keep them too (as last computed: valid in this epoch, best among the vectors each has seen).
+      if (nodes_[id].lower_action < nodes_[id].branches.size())
+        for (const auto& c : nodes_[id].branches[nodes_[id].lower_action].children) {
+          const node& n = nodes_[c.node];
+          if (n.lower_epoch == epoch_ && n.lower_checked > 0) used[n.best_alpha] = 1;
+        }
       const real l = lower(id);
       const std::uint32_t best = nodes_[id].best_alpha;
       used[best] = 1;
