@@ -1,6 +1,7 @@
 // Constrained synthesis on the catch task with the human arm (the Figure 6 configurations at
 // σ = 1, 2): the synthesised policy meets ε by the verifier's own check on its induced DTMC, and its
 // expected reward is at least that of every policy the Figure 4 repair loop visits that meets ε.
+#include "../catch_support.hpp"
 #include "../support.hpp"
 
 #include <dtplan/io/task_config.hpp>
@@ -22,28 +23,7 @@ using namespace dtplan;
 
 namespace {
 
-std::filesystem::path config_dir() { return test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs"; }
-
-struct arm_case {
-  sparse_mdp m;
-  deterministic_policy planned;
-  state_set unsafe;
-};
-
-arm_case load(int sigma) {
-  const task_config c = read_task_config(config_dir() / ("fig6_arm_s" + std::to_string(sigma) + ".json"));
-  arm_case out;
-  with_task_mdp(c, [&](const auto& task) {
-    out.m = materialise(task);
-    const mdp_solution s = solve(value_iteration{.epsilon = 1e-6}, out.m);
-    REQUIRE(s.status == solver_status::converged);
-    out.planned = s.policy;
-    out.unsafe = state_set(out.m.num_states());
-    for (state_index x = 0; x < out.m.num_states(); ++x)
-      if (task.is_unsafe(x)) out.unsafe.insert(x);
-  });
-  return out;
-}
+using test::arm_case;
 
 // P(F unsafe) of a policy by the verifier, from its own induced chain (not the synthesis's numbers).
 template <class P>
@@ -59,7 +39,7 @@ check_result verified_risk(const arm_case& a, const P& policy) {
 TEST_CASE("constrained synthesis on the catch task with the human arm: meets epsilon, rewards at least the repaired policy") {
   for (int sigma : {1, 2}) {
     CAPTURE(sigma);
-    const arm_case a = load(sigma);
+    const arm_case a = test::load_fig6_arm(sigma);
     // Both loops optimise the undiscounted reward (their default): start repair from that optimum.
     const deterministic_policy optimal = detail::solve_relaxed(a.m, a.unsafe, 0.0, 1.0, 1e-10, 100'000).policy;
     const real optimal_risk = verified_risk(a, optimal).value;

@@ -3,6 +3,7 @@
 // The checker's interval iteration is cross-checked against a direct solve of the absorbing
 // chain written here (Eigen's sparse LU on the transient states, no precomputation), and the
 // cross-σ matrix (plan at σ, check at σ′) against the same solve.
+#include "../catch_support.hpp"
 #include "../support.hpp"
 
 #include <dtplan/io/task_config.hpp>
@@ -26,28 +27,7 @@ using namespace dtplan;
 
 namespace {
 
-std::filesystem::path config_dir() { return test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs"; }
-
-struct arm_case {
-  sparse_mdp m;
-  deterministic_policy policy;
-  state_set unsafe;
-};
-
-arm_case load(int sigma) {
-  const task_config c = read_task_config(config_dir() / ("fig6_arm_s" + std::to_string(sigma) + ".json"));
-  arm_case out;
-  with_task_mdp(c, [&](const auto& task) {
-    out.m = materialise(task);
-    const mdp_solution s = solve(value_iteration{.epsilon = 1e-6}, out.m);
-    REQUIRE(s.status == solver_status::converged);
-    out.policy = s.policy;
-    out.unsafe = state_set(out.m.num_states());
-    for (state_index x = 0; x < out.m.num_states(); ++x)
-      if (task.is_unsafe(x)) out.unsafe.insert(x);
-  });
-  return out;
-}
+using test::arm_case;
 
 // P(F unsafe) from the initial state of the chain π induces on m, solved directly: the states
 // reachable from the start; unsafe ones 1, those whose only successor is themselves 0 (the
@@ -104,19 +84,19 @@ check_result checked_risk(const sparse_mdp& m, const deterministic_policy& pi, c
 
 TEST_CASE("catch task with the human arm: P(F collision) of the planned policies grows with sigma (Figure 7a)") {
   std::vector<arm_case> arms;
-  for (int sigma : {1, 2, 3}) arms.push_back(load(sigma));
+  for (int sigma : {1, 2, 3}) arms.push_back(test::load_fig6_arm(sigma));
   std::vector<check_result> results;
   for (std::size_t i = 0; i < arms.size(); ++i) {
     CAPTURE(i + 1);
-    const check_result r = checked_risk(arms[i].m, arms[i].policy, arms[i].unsafe);
+    const check_result r = checked_risk(arms[i].m, arms[i].planned, arms[i].unsafe);
     CHECK(r.error_bound <= 1e-9);
     CHECK(r.value > 0.0);
     CHECK(r.value < 1.0);
     // Independent truth: the direct solve lies within the checker's stated bound (plus rounding).
-    const real exact = direct_risk(arms[i].m, arms[i].policy, arms[i].unsafe);
+    const real exact = direct_risk(arms[i].m, arms[i].planned, arms[i].unsafe);
     CHECK(std::abs(r.value - exact) <= r.error_bound + 1e-12);
     // The checker's exact option agrees too.
-    const check_result lu = checked_risk(arms[i].m, arms[i].policy, arms[i].unsafe, solution_method::sparse_lu);
+    const check_result lu = checked_risk(arms[i].m, arms[i].planned, arms[i].unsafe, solution_method::sparse_lu);
     CHECK(std::abs(lu.value - exact) <= lu.error_bound + 1e-12);
     results.push_back(r);
   }
@@ -130,8 +110,8 @@ TEST_CASE("catch task with the human arm: P(F collision) of the planned policies
   // against the direct solve on a chain whose policy and noise model differ.
   for (std::size_t i = 0; i + 1 < arms.size(); ++i) {
     CAPTURE(i + 1);
-    const check_result cross = checked_risk(arms[i + 1].m, arms[i].policy, arms[i + 1].unsafe);
-    CHECK(std::abs(cross.value - direct_risk(arms[i + 1].m, arms[i].policy, arms[i + 1].unsafe)) <=
+    const check_result cross = checked_risk(arms[i + 1].m, arms[i].planned, arms[i + 1].unsafe);
+    CHECK(std::abs(cross.value - direct_risk(arms[i + 1].m, arms[i].planned, arms[i + 1].unsafe)) <=
           cross.error_bound + 1e-12);
     MESSAGE("planned at sigma = " << i + 1 << ", checked at " << i + 2 << ": " << cross.value);
   }

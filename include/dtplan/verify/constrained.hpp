@@ -348,8 +348,9 @@ relaxed_solution solve_relaxed_ordered(const M& m, const state_set& unsafe, cons
     return std::pair<const char*, bool>{row, any};
   };
   auto better = [](real q, real best) { return q > best + 1e-12 * std::max(1.0, std::abs(best)); };
-  // One state alone: each action's value from its own fixed point (self-loops divided out).
-  auto solve_one = [&](state_index s) {
+  // max_a Q_λ(s, a) from the current values; with `alone`, each action's value at its own fixed
+  // point in s (self-loops divided out), for a state that is a component by itself.
+  auto best_choice = [&](state_index s, bool alone) {
     const auto [row, restrict] = usable(s);
     real best = 0.0;
     action_index best_a = 0;
@@ -358,35 +359,28 @@ relaxed_solution solve_relaxed_ordered(const M& m, const state_set& unsafe, cons
       if (restrict && !row[a]) continue;
       real q = m.reward(s, a), into_unsafe = 0.0, self = 0.0;
       for (auto [t, p] : m.transition(s, a)) {
-        if (t == s) self += p;
+        if (alone && t == s) self += p;
         else if (unsafe.contains(t)) into_unsafe += p;
         else q += gamma * p * out.values[t];
       }
       q -= lambda * into_unsafe;
-      const real stay = gamma * self;
-      if (stay < 1.0) q /= 1.0 - stay;
-      else if (q != 0.0) q = q > 0.0 ? std::numeric_limits<real>::infinity() : -std::numeric_limits<real>::infinity();
+      if (alone) {
+        const real stay = gamma * self;
+        if (stay < 1.0) q /= 1.0 - stay;
+        else if (q != 0.0) q = q > 0.0 ? std::numeric_limits<real>::infinity() : -std::numeric_limits<real>::infinity();
+      }
       if (first || better(q, best)) best = q, best_a = a, first = false;
     }
+    return std::pair<real, action_index>{best, best_a};
+  };
+  auto solve_one = [&](state_index s) {
+    const auto [best, best_a] = best_choice(s, true);
     if (!std::isfinite(best)) out.converged = false;  // a reward collected forever (γ = 1)
     out.values[s] = best;
     act[s] = best_a;
   };
   auto sweep_state = [&](state_index s) {
-    const auto [row, restrict] = usable(s);
-    real best = 0.0;
-    action_index best_a = 0;
-    bool first = true;
-    for (action_index a = 0; a < na; ++a) {
-      if (restrict && !row[a]) continue;
-      real q = m.reward(s, a), into_unsafe = 0.0;
-      for (auto [t, p] : m.transition(s, a)) {
-        if (unsafe.contains(t)) into_unsafe += p;
-        else q += gamma * p * out.values[t];
-      }
-      q -= lambda * into_unsafe;
-      if (first || better(q, best)) best = q, best_a = a, first = false;
-    }
+    const auto [best, best_a] = best_choice(s, false);
     const real change = std::abs(best - out.values[s]);
     out.values[s] = best;
     act[s] = best_a;
