@@ -191,7 +191,7 @@ class sarsop_engine {
   };
   static constexpr std::uint32_t no_parent = ~std::uint32_t{0};
   struct node {
-    belief b;                     ///< empty while dropped (`keep_leaf_beliefs` false): see belief_of
+    belief b;                     ///< empty while dropped (past `leaf_belief_budget_mb`): see belief_of
     std::uint32_t parent = no_parent;  ///< the expanded node it was first reached from, by (action, observation)
     action_index via_action = 0;
     observation_index via_observation = 0;
@@ -290,8 +290,8 @@ class sarsop_engine {
     held_bytes_ += belief_bytes(nodes_[id].b);
   }
 
-  /// Once the beliefs created since the budget was last under are over it: drops those a trial
-  /// created or recomputed, except the expanded nodes'. Under it, they are kept for good.
+  /// Once the leaf beliefs held exceed the budget (and from then on): drops those this trial
+  /// created or recomputed, except the expanded nodes'. Before that, they are kept for good.
   void drop_leaf_beliefs() {
     if (!dropping_ && held_bytes_ > opt_.leaf_belief_budget_mb * 1048576.0) dropping_ = true;
     if (dropping_)
