@@ -240,6 +240,59 @@ TEST_CASE("value iteration, γ = 1: stochastic shortest path solved exactly, imp
   CHECK(grow.values[0] == doctest::Approx(100.0));
 }
 
+TEST_CASE("value iteration, γ = 1: no convergence claimed at an ε finer than the values can carry") {
+  // Cost 1 per step, forward with p = 3·2⁻³⁶ (1 − p is exact, so rows sum to exactly 1): V(s) =
+  // −(n−1−s)/p, |V(0)| = 2³⁷/3 ≈ 4.6e10. The double nearest 2³⁶/3 is 2⁻¹⁸/3 ≈ 1.3e-6 away (2³⁷/3: 2.5e-6),
+  // so no vector of doubles is within ε = 1e-6 of V*: "converged" would be false whatever the values.
+  const state_index n = 3;
+  const real p = 3.0 * std::ldexp(1.0, -36);
+  sparse_mdp_builder b(n, 1);
+  for (state_index s = 0; s + 1 < n; ++s) b.add_transition(s, 0, s + 1, p).add_transition(s, 0, s, 1.0 - p).set_reward(s, 0, -1.0);
+  b.add_transition(n - 1, 0, n - 1, 1.0).set_discount(1.0);
+  const sparse_mdp ssp = std::move(b).build();
+  REQUIRE(analyse_absorption(ssp).all_policies_proper());
+  const auto r = solve(value_iteration{.epsilon = 1e-6, .order = sweep_order::gauss_seidel}, ssp);
+  long double error = 0.0L;
+  for (state_index s = 0; s < n; ++s) {
+    const long double exact = -static_cast<long double>(n - 1 - s) * std::ldexp(1.0L, 36) / 3.0L;
+    error = std::max(error, std::abs(static_cast<long double>(r.values[s]) - exact));
+  }
+  CAPTURE(static_cast<double>(error));
+  CAPTURE(r.bound);
+  REQUIRE(error > 1e-6L);  // the premise: no double is closer
+  CHECK(r.status != solver_status::converged);
+  CHECK(static_cast<long double>(r.bound) >= error);  // the bound reported is a real bound
+}
+
+TEST_CASE("value iteration, γ = 1: a certification stopped at its step cap says so") {
+  // Goal 0; from i = 1..n "jump" (action 0) reaches it at cost C, "step" (action 1) moves to i − 1 at
+  // cost 1: V*(i) = −i. Policy iteration from "jump everywhere" improves one state per step: n + 1 evaluations.
+  const state_index n = 20;
+  sparse_mdp_builder b(n + 1, 2);
+  b.add_transition(0, 0, 0, 1.0).add_transition(0, 1, 0, 1.0);
+  for (state_index s = 1; s <= n; ++s) {
+    b.add_transition(s, 0, 0, 1.0).set_reward(s, 0, -1e4);
+    b.add_transition(s, 1, s - 1, 1.0).set_reward(s, 1, -1.0);
+  }
+  b.set_discount(1.0);
+  const sparse_mdp m = std::move(b).build();
+  const bellman_operator<sparse_mdp> op(m, 1.0);
+  deterministic_policy pi(std::vector<action_index>(n + 1, 0));
+  std::vector<real> values;
+  const auto cut = detail::certify_by_policy_iteration(m, op, pi, values, 5);
+  CHECK(cut.steps == 5);
+  CHECK_FALSE(cut.stable);
+  CHECK(values[n] == doctest::Approx(-1e4));  // still a policy's value, far below V*(n) = −n
+  const auto full = detail::certify_by_policy_iteration(m, op, pi, values, 100);
+  CHECK(full.stable);
+  for (state_index s = 0; s <= n; ++s) CHECK(values[s] == doctest::Approx(-static_cast<real>(s)));
+  // The solver's own run ends stable, with a bound a hand check confirms: N̄ ≤ n steps, residual ~ rounding.
+  const auto r = solve(value_iteration{.epsilon = 1e-6}, m);
+  CHECK(r.status == solver_status::converged);
+  for (state_index s = 0; s <= n; ++s) CHECK(std::abs(r.values[s] + s) <= r.bound + 1e-12);
+  CHECK(r.bound <= 1e-9);
+}
+
 TEST_CASE("AI-Toolbox generator: regenerated instances match the fingerprints of shared/benchmarks/mdp") {
   struct instance {
     const char* meta;

@@ -18,13 +18,12 @@
 
 namespace dtplan {
 
-/// Solves (I − γ P_π) V = R_π exactly (up to rounding) with `Eigen::SparseLU` (COLAMD ordering).
-///
-/// Complexity: the factorisation's, which depends on the fill-in; fine for models up to about
-/// 10⁵ states with few successors. Throws `error` when the system is singular, which for γ = 1
-/// means that π does not reach an absorbing state with probability 1 from some state.
-template <Mdp M>
-[[nodiscard]] std::vector<real> evaluate_policy(const M& m, const deterministic_policy& pi, real discount) {
+namespace detail {
+/// Solves (I − γ P_π) V = b, b(s) = reward(s, π(s)), by sparse LU: `evaluate_policy` with the
+/// rewards given by the caller (e.g. 1 per step, for expected times to absorption).
+template <Mdp M, class Reward>
+[[nodiscard]] std::vector<real> solve_policy_system(const M& m, const deterministic_policy& pi, real discount,
+                                                    Reward reward) {
   const std::size_t n = m.num_states();
   if (pi.num_states() != n)
     throw error({.message = "policy evaluation: the policy does not fit the model",
@@ -34,7 +33,7 @@ template <Mdp M>
   Eigen::VectorXd b(static_cast<Eigen::Index>(n));
   for (state_index s = 0; s < n; ++s) {
     const action_index a = pi[s];
-    b[s] = static_cast<real>(m.reward(s, a));
+    b[s] = static_cast<real>(reward(s, a));
     entries.emplace_back(static_cast<int>(s), static_cast<int>(s), 1.0);
     // With γ = 1 an absorbing state (self-loop with probability 1, reward 0) has value 0: its row
     // 1 − 1 = 0 would make the system singular, so it is written as V(s) = 0.
@@ -57,6 +56,17 @@ template <Mdp M>
   const Eigen::VectorXd v = lu.solve(b);
   if (lu.info() != Eigen::Success) throw error("policy evaluation: the sparse LU solve failed");
   return {v.data(), v.data() + v.size()};
+}
+}  // namespace detail
+
+/// Solves (I − γ P_π) V = R_π exactly (up to rounding) with `Eigen::SparseLU` (COLAMD ordering).
+///
+/// Complexity: the factorisation's, which depends on the fill-in; fine for models up to about
+/// 10⁵ states with few successors. Throws `error` when the system is singular, which for γ = 1
+/// means that π does not reach an absorbing state with probability 1 from some state.
+template <Mdp M>
+[[nodiscard]] std::vector<real> evaluate_policy(const M& m, const deterministic_policy& pi, real discount) {
+  return detail::solve_policy_system(m, pi, discount, [&m](state_index s, action_index a) { return m.reward(s, a); });
 }
 
 /// k Gauss–Seidel sweeps (self-loops divided out) of V = R_π + γ P_π V.

@@ -41,8 +41,19 @@
 /// absorbing states (`analyse_absorption`). When every policy reaches them with probability 1 (a
 /// stochastic-shortest-path model in which all policies are proper), it sweeps until ‖d‖∞ ≤ ε·1e-3, then
 /// certifies: it evaluates the greedy policy exactly (sparse LU) and improves it until no action improves
-/// any state (policy iteration, which terminates at V* for such models); `bound` is then the Bellman
-/// residual of the exact values, i.e. rounding. When some policy can avoid the absorbing states forever,
+/// any state (policy iteration, which terminates at V* for such models, capped at 10,000 steps).
+///
+/// The error bound (any V that is 0 on the absorbing states): let d = LV − V and N̄ ≥ N_π, the expected
+/// number of steps to absorption, for every policy π. For a proper π, (I − T_π)⁻¹ = Σ T_πᵏ ≥ 0 on the
+/// other states and (I − T_π)(V_π − V) = L_π V − V. With π* optimal, L_π* V − V ≤ d ≤ ‖d‖∞, so
+/// V* − V ≤ ‖d‖∞ N_π* ≤ ‖d‖∞ N̄; with π greedy for V, L_π V − V = d ≥ −‖d‖∞, so V* ≥ V_π ≥ V − ‖d‖∞ N̄.
+/// Hence ‖V − V*‖∞ ≤ ‖N̄‖∞ ‖d‖∞ = `bound`. N̄ comes from policy iteration on the expected number of steps
+/// (maximised), scaled up slightly and then checked to satisfy N̄ ≥ 1 + T_a N̄ for every action: any
+/// such N̄ bounds every N_π by the same argument. d and that check are evaluated with their
+/// floating-point rounding added, so `bound` holds for the values returned, rounding included, and is
+/// large when |V| is: values near 1e10 carry an error of ~1e-6 whatever the solver does. When that
+/// bound, or the certification's step cap, does not meet ε the status is `iteration_limit` (with the
+/// bound reached), never `converged`. When some policy can avoid the absorbing states forever,
 /// no certificate is possible (total reward may be unbounded, and L may have many fixed points): the solver
 /// runs until a limit or an exact fixed point and returns that limit's status with `bound` = ∞. It never
 /// reports `converged` without a guarantee.
@@ -164,23 +175,108 @@ std::vector<real> initial_vector(const M& m, std::span<const real> initial) {
   return {initial.begin(), initial.end()};
 }
 
+/// How `certify_by_policy_iteration` ended.
+struct certification {
+  std::size_t steps = 0;  ///< exact evaluations
+  bool stable = false;    ///< no action improves any state; false: stopped at `max_steps`
+};
+
 /// γ = 1 with all policies proper: improves `pi` with exact evaluations until no action
-/// improves any state. Returns the number of improvement steps; `values` holds V_π.
+/// improves any state, or `max_steps` evaluations; `values` holds the last evaluation.
 template <Mdp M>
-std::size_t certify_by_policy_iteration(const M& m, const bellman_operator<M>& op, deterministic_policy& pi,
-                                        std::vector<real>& values, std::size_t max_steps) {
-  std::size_t steps = 0;
+certification certify_by_policy_iteration(const M& m, const bellman_operator<M>& op, deterministic_policy& pi,
+                                          std::vector<real>& values, std::size_t max_steps) {
+  certification c;
   for (;;) {
     values = evaluate_policy(m, pi, op.discount());
-    ++steps;
+    ++c.steps;
     bool changed = false;
     for (state_index s = 0; s < values.size(); ++s) {
       const backup_result b = op.backup(s, values.data());
       const real tolerance = 1e-12 * (1.0 + std::abs(values[s]));
       if (b.action != pi[s] && b.value > values[s] + tolerance) pi.set(s, b.action), changed = true;
     }
-    if (!changed || steps >= max_steps) return steps;
+    c.stable = !changed;
+    if (!changed || c.steps >= max_steps) return c;
   }
+}
+
+/// γ = 1, all policies proper: N̄ ≥ the expected number of steps to absorption of every policy, as
+/// the file comment describes (policy iteration from `pi`, then a checked scaling); empty when no
+/// candidate passes the check.
+template <Mdp M>
+std::vector<real> certified_step_bound(const M& m, const state_set& absorbing, deterministic_policy pi,
+                                       std::size_t max_steps) {
+  constexpr real u = std::numeric_limits<real>::epsilon() / 2;
+  const std::size_t n = m.num_states();
+  const auto one_per_step = [&absorbing](state_index s, action_index) { return absorbing.contains(s) ? 0.0 : 1.0; };
+  std::vector<real> steps;
+  for (std::size_t it = 0; it < max_steps; ++it) {
+    steps = solve_policy_system(m, pi, 1.0, one_per_step);
+    bool changed = false;
+    for (state_index s = 0; s < n; ++s) {
+      if (absorbing.contains(s)) continue;
+      real best = steps[s];
+      for (action_index a = 0; a < m.num_actions(); ++a) {
+        real x = 1.0;
+        for (auto [t, p] : m.transition(s, a)) x += p * steps[t];
+        if (x > best + 1e-12 * (1.0 + best)) best = x, pi.set(s, a), changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  real largest = 0.0;
+  std::size_t successors = 0;
+  for (state_index s = 0; s < n; ++s) {
+    largest = std::max(largest, std::abs(steps[s]));
+    for (action_index a = 0; a < m.num_actions(); ++a) {
+      std::size_t k = 0;
+      for ([[maybe_unused]] auto e : m.transition(s, a)) ++k;
+      successors = std::max(successors, k);
+    }
+  }
+  // (1 + δ)N has slack δ in the row of the maximising action; δ covers the rounding of N and of the check.
+  std::vector<real> bound(n, 0.0);
+  for (real delta = 1e-9 + 64.0 * static_cast<real>(successors + 2) * u * largest; delta < 1e3; delta *= 16) {
+    for (state_index s = 0; s < n; ++s) bound[s] = absorbing.contains(s) ? 0.0 : (1.0 + delta) * std::max(steps[s], 1.0);
+    bool ok = true;
+    for (state_index s = 0; s < n && ok; ++s) {
+      if (absorbing.contains(s)) continue;
+      for (action_index a = 0; a < m.num_actions() && ok; ++a) {
+        real x = 1.0, magnitude = 1.0;
+        std::size_t k = 0;
+        for (auto [t, p] : m.transition(s, a)) x += p * bound[t], magnitude += std::abs(p * bound[t]), ++k;
+        ok = x + 2.0 * static_cast<real>(k + 2) * u * magnitude <= bound[s];
+      }
+    }
+    if (ok) return bound;
+  }
+  return {};
+}
+
+/// γ = 1, all policies proper: a bound on ‖V − V*‖∞ that holds for `values` as they are (the file
+/// comment's ‖N̄‖∞ ‖LV − V‖∞, rounding included); infinity when N̄ cannot be certified.
+template <Mdp M>
+real undiscounted_error_bound(const M& m, const state_set& absorbing, std::span<const real> values,
+                              const deterministic_policy& pi) {
+  constexpr real u = std::numeric_limits<real>::epsilon() / 2;
+  const std::vector<real> steps = certified_step_bound(m, absorbing, pi, 10'000);
+  if (steps.empty()) return std::numeric_limits<real>::infinity();
+  real residual = 0.0;
+  for (state_index s = 0; s < m.num_states(); ++s) {
+    if (absorbing.contains(s)) continue;
+    real best = -std::numeric_limits<real>::infinity(), rounding = 0.0;
+    for (action_index a = 0; a < m.num_actions(); ++a) {
+      real q = static_cast<real>(m.reward(s, a)), magnitude = std::abs(q);
+      std::size_t k = 0;
+      for (auto [t, p] : m.transition(s, a)) q += p * values[t], magnitude += std::abs(p * values[t]), ++k;
+      best = std::max(best, q);
+      rounding = std::max(rounding, 2.0 * static_cast<real>(k + 2) * u * (magnitude + std::abs(values[s])));
+    }
+    residual = std::max(residual, std::abs(best - values[s]) * (1.0 + 2.0 * u) + rounding);
+  }
+  const real largest = *std::max_element(steps.begin(), steps.end());
+  return largest * residual * (1.0 + 4.0 * u);
 }
 
 }  // namespace detail
@@ -298,9 +394,11 @@ template <Mdp M>
   if (g < 1.0 && *status != solver_status::diverged) {
     for (real& v : values) v += shift;
   } else if (g == 1.0 && *status == solver_status::converged) {
-    out.iterations += detail::certify_by_policy_iteration(m, op, out.policy, values, 10'000);
+    const detail::certification c = detail::certify_by_policy_iteration(m, op, out.policy, values, 10'000);
+    out.iterations += c.steps;
     out.residual = bellman_residual(m, std::span<const real>(values), g);
-    out.bound = out.residual;
+    out.bound = detail::undiscounted_error_bound(m, absorption->absorbing, std::span<const real>(values), out.policy);
+    if (!c.stable || !(out.bound <= cfg.epsilon)) status = solver_status::iteration_limit;
   }
   out.values = std::move(values);
   out.status = *status;
