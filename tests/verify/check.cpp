@@ -450,6 +450,35 @@ TEST_CASE("check: a bound within the error bound is refined until decided, or re
   CHECK_FALSE(check(half, "P<=0.5000001 [ F \"goal\" ]").undecided);  // a little way off: decided
 }
 
+TEST_CASE("check: an undecided inner P~p makes the outer answer undecided where it matters") {
+  // In the walk, P(F top) is 0, 1/7, 3/7, 1 from 0..3. With p = the double nearest 1/7 the inner
+  // formula is a tie at state 1 (undecided), true at 2 and 3, false at 0. From 2 the next state is
+  // 1 (2/3) or 3 (1/3): P(X inner) is 1/3 if the inner formula is false at 1, 1 if it is true.
+  const sparse_dtmc d = walk(2);
+  const std::string inner = "P>=" + pctl::detail::number_text(1.0 / 7) + " [ F \"top\" ]";
+  REQUIRE(check(walk(1), inner).undecided);
+  // P>=0.5: true if the inner formula holds at 1, false if not — not provable either way.
+  CHECK(check(d, "P>=0.5 [ X " + inner + " ]").undecided);
+  CHECK(check(d, "P<0.5 [ X " + inner + " ]").undecided);
+  // P>=0.3 holds whatever the inner answer at 1 (1/3 ≥ 0.3): decided, and true.
+  const check_result sure = check(d, "P>=0.3 [ X " + inner + " ]");
+  CHECK_FALSE(sure.undecided);
+  CHECK(sure.holds);
+  // A query's interval covers both possibilities, [1/3, 1].
+  const check_result q = check(d, "P=? [ X " + inner + " ]");
+  CHECK(q.lower[2] <= 1.0 / 3 + 1e-15);
+  CHECK(q.upper[2] >= 1.0 - 1e-15);
+  // Until and globally too. ¬inner is true at 0, unknown at 1: P(F ¬inner) from 2 is 4/7 (to 0) if
+  // the inner formula holds at 1, 2/3 (to 1) if not; P(G inner) = 1 − that, 3/7 or 1/3.
+  CHECK(check(d, "P>=0.6 [ F !" + inner + " ]").undecided);
+  const check_result f = check(d, "P>=0.5 [ F !" + inner + " ]");
+  CHECK_FALSE(f.undecided);
+  CHECK(f.holds);
+  CHECK(check(d, "P>=0.4 [ G " + inner + " ]").undecided);
+  CHECK_FALSE(check(d, "P>=0.5 [ G " + inner + " ]").holds);
+  CHECK_FALSE(check(d, "P>=0.5 [ G " + inner + " ]").undecided);
+}
+
 TEST_CASE("check: undecided reward bounds are refined too") {
   // Expected steps from 1: E_1 = 12/7 = 1.71428571428571428…; the bounds are 8.6e-14 and 1.1e-13 away.
   const sparse_dtmc d = walk(1);

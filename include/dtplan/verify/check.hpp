@@ -25,6 +25,11 @@
 /// expected transition reward, Σ_t P(s,t)·r(s,t) (as PRISM counts them).
 /// Bounded operators (`U<=k`, `F<=k`, `G<=k`, `C<=k`, `I=k`): k matrix–vector products, exact in floating point.
 ///
+/// A nested `P~p` / `R~r` whose bound some state's interval cannot decide is a three-valued set: the
+/// enclosing operator is then solved on the set proved true and on the set not proved false (every
+/// operator is monotone in its operands: more target states, more probability and less reward), and
+/// its interval spans both, so the undecided inner states reach the outer answer where they matter.
+///
 /// The answer is given for every state (with its bounds), and at the initial distribution.
 /// Complexity: O(|S| + |T|) for the graph parts; O(|T|) per sweep.
 #include <dtplan/concepts/dtmc.hpp>
@@ -169,7 +174,7 @@ class checker {
       r.error_bound += p * half_width(v.lo[s], v.hi[s]);
       if (!r.is_query && !r.satisfied.contains(s)) r.holds = false;
     }
-    if (std::isinf(r.value)) r.error_bound = 0.0;
+    if (std::isinf(r.value) && std::isfinite(r.error_bound)) r.error_bound = 0.0;
     r.lower = std::move(v.lo);
     r.upper = std::move(v.hi);
     r.undecided_states = undecided_;
@@ -212,7 +217,26 @@ class checker {
   struct truth {
     state_set yes, unknown;
   };
-  state_set satisfy(const pctl::state_formula& f) { return satisfy3(f).yes; }
+  /// A three-valued operand as the two sets that bracket it: proved true (`under`) and not proved false (`over`).
+  struct operand {
+    state_set under, over;
+    bool exact = true;  ///< under == over: nothing undecided
+  };
+  operand operand_of(const pctl::state_formula& f) {
+    truth t = satisfy3(f);
+    const bool exact = t.unknown.none();
+    state_set under = t.yes;
+    under.subtract(t.unknown);
+    return {std::move(under), std::move(t.yes) | t.unknown, exact};
+  }
+  /// The interval spanning both: the operator on the operands' lower and upper sets.
+  static interval_values hull(interval_values a, const interval_values& b) {
+    for (std::size_t s = 0; s < a.lo.size(); ++s) {
+      a.lo[s] = std::min(a.lo[s], b.lo[s]);
+      a.hi[s] = std::max(a.hi[s], b.hi[s]);
+    }
+    return a;
+  }
 
   truth satisfy3(const pctl::state_formula& f) {
     using k = pctl::state_formula::kind;
@@ -311,38 +335,53 @@ class checker {
     using k = pctl::path_formula::kind;
     switch (p.op) {
       case k::next: {
-        const state_set target = satisfy(*p.right);
-        interval_values v;
-        v.lo.assign(n_, 0.0);
-        for (state_index s = 0; s < n_; ++s) {
-          real sum = 0.0;
-          for_each_successor(graph(), s, [&](state_index t, real q) {
-            if (target.contains(t)) sum += q;
-          });
-          v.lo[s] = std::min(sum, real{1});
-        }
-        v.hi = v.lo;
-        ++iterations_;
-        return v;
+        const operand target = operand_of(*p.right);
+        interval_values v = next(target.under);
+        return target.exact ? v : hull(std::move(v), next(target.over));
       }
       case k::until: {
-        const state_set phi = satisfy(*p.left), psi = satisfy(*p.right);
-        return p.bound ? bounded_until(phi, psi, *p.bound) : until(phi, psi);
+        const operand phi = operand_of(*p.left), psi = operand_of(*p.right);
+        auto solve = [&](const state_set& f, const state_set& g) {
+          return p.bound ? bounded_until(f, g, *p.bound) : until(f, g);
+        };
+        interval_values v = solve(phi.under, psi.under);
+        return phi.exact && psi.exact ? v : hull(std::move(v), solve(phi.over, psi.over));
       }
       case k::globally: {
         // P(G φ) = 1 − P(true U ¬φ).
-        const state_set bad = satisfy(*p.right).complement();
-        const state_set all(n_, true);
-        interval_values v = p.bound ? bounded_until(all, bad, *p.bound) : until(all, bad);
-        for (std::size_t s = 0; s < n_; ++s) {
-          const real lo = 1.0 - v.hi[s], hi = 1.0 - v.lo[s];
-          v.lo[s] = lo;
-          v.hi[s] = hi;
-        }
-        return v;
+        const operand phi = operand_of(*p.right);
+        auto solve = [&](const state_set& f) {
+          const state_set bad = f.complement();
+          const state_set all(n_, true);
+          interval_values v = p.bound ? bounded_until(all, bad, *p.bound) : until(all, bad);
+          for (std::size_t s = 0; s < n_; ++s) {
+            const real lo = 1.0 - v.hi[s], hi = 1.0 - v.lo[s];
+            v.lo[s] = lo;
+            v.hi[s] = hi;
+          }
+          return v;
+        };
+        interval_values v = solve(phi.under);
+        return phi.exact ? v : hull(std::move(v), solve(phi.over));
       }
     }
     return {};
+  }
+
+  /// P(X target) per state: exact.
+  interval_values next(const state_set& target) {
+    interval_values v;
+    v.lo.assign(n_, 0.0);
+    for (state_index s = 0; s < n_; ++s) {
+      real sum = 0.0;
+      for_each_successor(graph(), s, [&](state_index t, real q) {
+        if (target.contains(t)) sum += q;
+      });
+      v.lo[s] = std::min(sum, real{1});
+    }
+    v.hi = v.lo;
+    ++iterations_;
+    return v;
   }
 
   /// Builds the rows of `subset` in `order` (global indices), with columns into the subset,
@@ -627,7 +666,13 @@ class checker {
       if (r[s] < 0.0)
         throw located(f, "negative reward in state " + std::to_string(s), "non-negative rewards",
                       "expected rewards to reach a target are checked for non-negative rewards only");
-    const state_set psi = satisfy(*f.reward.target);
+    const operand target = operand_of(*f.reward.target);
+    interval_values v = reach_reward(r, target.under);
+    return target.exact ? v : hull(std::move(v), reach_reward(r, target.over));
+  }
+
+  /// Expected reward to reach `psi` (non-negative rewards `r`): infinite where P(F psi) < 1.
+  interval_values reach_reward(const std::vector<real>& r, const state_set& psi) {
     const state_set all(n_, true);
     const reverse_dtmc& rev = reverse();
     const state_set no = prob0(rev, all, psi);
