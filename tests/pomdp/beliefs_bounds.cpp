@@ -4,6 +4,7 @@
 
 #include <dtplan/solver/belief.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
 
 #include <doctest/doctest.h>
@@ -111,4 +112,36 @@ TEST_CASE("sawtooth interpolation on two states") {
   u.prune();
   CHECK(u.num_points() == 2);
   CHECK(u.value(mid) == doctest::Approx(5.0));
+}
+
+TEST_CASE("the initial bounds are sound at every iteration limit; a limit of zero is refused") {
+  // Tiger's V*(b0) lies in SARSOP's bracket 19.3711 .. 19.3721 (γ = 0.95).
+  const auto m = test::tiger(0.95);
+  const belief b0 = initial_belief(m);
+  const auto blind_value = [&](const std::vector<alpha_vector>& blind) {
+    real l = -1e300;
+    for (const auto& a : blind) l = std::max(l, a.dot(b0));
+    return l;
+  };
+  for (std::size_t k : {1, 2, 3, 10}) {
+    CAPTURE(k);
+    const bound_options o{.tolerance = 1e-7, .max_iterations = k};
+    CHECK(blind_value(blind_lower_bound(m, o)) <= 19.3721);
+    CHECK(qmdp_upper_bound(m, o).value(b0) >= 19.3711);
+    CHECK(fib_upper_bound(m, o).value(b0) >= 19.3711);
+  }
+  // Zero iterations compute nothing: refused (naming the setting), or else still a bound.
+  const bound_options zero{.max_iterations = 0};
+  const auto sound_or_refused = [](auto compute, auto is_sound) {
+    try {
+      return static_cast<bool>(is_sound(compute()));
+    } catch (const error& e) {
+      return std::string(e.what()).find("max_iterations") != std::string::npos;
+    }
+  };
+  CHECK(sound_or_refused([&] { return blind_value(blind_lower_bound(m, zero)); }, [](real l) { return l <= 19.3721; }));
+  CHECK(sound_or_refused([&] { return qmdp_upper_bound(m, zero).value(b0); }, [](real u) { return u >= 19.3711; }));
+  CHECK(sound_or_refused([&] { return fib_upper_bound(m, zero).value(b0); }, [](real u) { return u >= 19.3711; }));
+  CHECK(sound_or_refused([&] { return solve(sarsop{.bounds = zero}, m); },
+                         [](const point_based_result& r) { return r.lower <= 19.3721 && r.upper >= 19.3711; }));
 }

@@ -208,3 +208,53 @@ TEST_CASE("a finite horizon given by the user: SARSOP on the unrolled model brac
   CHECK_THROWS_AS((void)unroll_horizon(t, 0), error);
   CHECK_THROWS_AS((void)unroll_horizon(t, std::size_t{1} << 31), error);
 }
+
+namespace {
+// Goal 0 (absorbing); from i = 1..n, "jump" (action 0) reaches the goal at cost C, "step" (action 1)
+// moves to i − 1 at cost 1. V*(i) = −i (C > n). Policy iteration from the proper policy "jump
+// everywhere" improves one state per step, from the goal outwards: it needs n steps.
+sparse_pomdp jump_or_step(state_index n, real cost) {
+  sparse_pomdp_builder b(n + 1, 2, 1);
+  for (action_index a = 0; a < 2; ++a) b.add_transition(0, a, 0, 1.0);
+  for (state_index s = 1; s <= n; ++s) {
+    b.add_transition(s, 0, 0, 1.0).set_reward(s, 0, -cost);
+    b.add_transition(s, 1, s - 1, 1.0).set_reward(s, 1, -1.0);
+  }
+  for (action_index a = 0; a < 2; ++a)
+    for (state_index s = 0; s <= n; ++s) b.add_observation(a, s, 0, 1.0);
+  b.set_discount(1.0).set_initial_belief(sparse_distribution::point(n));
+  return std::move(b).build();
+}
+}  // namespace
+
+TEST_CASE("undiscounted SARSOP brackets V* when the QMDP bound needs more than 1,000 policy-iteration steps") {
+  const state_index n = 1100;
+  const sparse_pomdp m = jump_or_step(n, 1e4);
+  const real v_star = -static_cast<real>(n);  // transitions are deterministic: the belief stays a point
+  const auto r = solve(sarsop{}, m);
+  CHECK(r.lower <= v_star + 1e-9);
+  CHECK(r.upper >= v_star - 1e-9);
+}
+
+TEST_CASE("undiscounted QMDP: policy iteration cut short by its cap is no upper bound, and says so") {
+  const state_index n = 200;
+  const sparse_pomdp m = jump_or_step(n, 1e4);
+  const real v_star = -static_cast<real>(n);
+  const undiscounted_analysis a = analyse_undiscounted(m);
+  REQUIRE(a.solvable);
+  const belief b0 = initial_belief(m);
+  // At a cap below n steps the table is a policy's value, below V*: it says it is no bound.
+  const q_bound cut = undiscounted_qmdp_bound(m, a, 50);
+  CHECK(cut.status == solver_status::iteration_limit);
+  CHECK_FALSE(cut.sound);
+  CHECK(cut.value(b0) < v_star);
+  CHECK_FALSE(undiscounted_fib_bound(m, cut).sound);
+  const q_bound full = undiscounted_qmdp_bound(m, a, 2 * n);
+  CHECK(full.status == solver_status::converged);
+  CHECK(full.sound);
+  CHECK(full.value(b0) == doctest::Approx(v_star).epsilon(1e-12));
+  CHECK(undiscounted_fib_bound(m, full).sound);
+  // SARSOP refuses to start from a table that is no bound, and says which limit to raise.
+  CHECK_THROWS_WITH_AS((void)solve(sarsop{.bounds = {.max_iterations = 50}}, m), doctest::Contains("max_iterations"),
+                       error);
+}

@@ -11,6 +11,7 @@
 /// take the upper end and lower bounds the lower end, so an early stop only loosens them.
 #include <dtplan/concepts/pomdp.hpp>
 #include <dtplan/core/error.hpp>
+#include <dtplan/core/solver_status.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/policy/alpha_vector_policy.hpp>
 
@@ -39,8 +40,19 @@ void require_discounted(const M& m, const std::string& algorithm) {
 /// Iteration limits shared by the bound computations.
 struct bound_options {
   real tolerance = 1e-7;          ///< stop once the McQueen interval width γ/(1−γ)(max d − min d) is below this
+  /// At least 1: McQueen's shift needs one application of the operator (zero is refused). With γ = 1
+  /// also the cap on the policy-iteration steps of `undiscounted_qmdp_bound` (as SARSOP calls it).
   std::size_t max_iterations = 100000;
 };
+
+/// Throws unless `opt` can give a sound bound: zero iterations would shift a vector never iterated.
+inline void require_iterations(const bound_options& opt, const std::string& algorithm) {
+  if (opt.max_iterations == 0)
+    throw error({.message = algorithm + ": bound_options.max_iterations must be at least 1",
+                 .found = "max_iterations 0",
+                 .hint = "McQueen's shift makes the bound sound only after one application of the operator; "
+                         "any limit of 1 or more gives a sound (if loose) bound"});
+}
 
 /// A Q table Q(s, a), stored row-major by state: `q[s * |A| + a]`.
 struct q_bound {
@@ -48,6 +60,12 @@ struct q_bound {
   std::size_t num_actions = 0;
   std::vector<real> q;
   std::size_t iterations = 0;
+  /// converged, or iteration_limit when the iteration stopped at its cap (the discounted bounds are
+  /// sound either way, by McQueen's shift; see `sound`).
+  solver_status status = solver_status::converged;
+  /// Whether q is a proven bound. False only for `undiscounted_qmdp_bound` (and FIB iterated from it)
+  /// stopped at its step cap: the table is then a policy's value, below V*, and must not be used as one.
+  bool sound = true;
 
   [[nodiscard]] real operator()(std::size_t s, std::size_t a) const { return q[s * num_actions + a]; }
 
@@ -112,6 +130,7 @@ inline bool mcqueen_converged(const std::vector<real>& next, const std::vector<r
 template <Pomdp M>
 [[nodiscard]] std::vector<alpha_vector> blind_lower_bound(const M& m, bound_options opt = {}) {
   require_discounted(m, "the blind lower bound");
+  require_iterations(opt, "the blind lower bound");
   const std::size_t ns = m.num_states(), na = m.num_actions();
   const real gamma = m.discount();
   std::vector<alpha_vector> out(na);
@@ -142,6 +161,7 @@ template <Pomdp M>
 template <Pomdp M>
 [[nodiscard]] q_bound qmdp_upper_bound(const M& m, bound_options opt = {}) {
   require_discounted(m, "QMDP");
+  require_iterations(opt, "QMDP");
   const std::size_t ns = m.num_states(), na = m.num_actions();
   const real gamma = m.discount();
   q_bound out{ns, na, std::vector<real>(ns * na, 0.0), 0};
@@ -162,6 +182,7 @@ template <Pomdp M>
     out.iterations = it + 1;
     const bool done = detail::mcqueen_converged(next, out.q, gamma, opt.tolerance);
     std::swap(out.q, next);
+    out.status = done ? solver_status::converged : solver_status::iteration_limit;
     if (done) break;
   }
   detail::mcqueen_shift(out.q, next, gamma, true);
@@ -174,6 +195,7 @@ template <Pomdp M>
 template <Pomdp M>
 [[nodiscard]] q_bound fib_upper_bound(const M& m, bound_options opt = {}) {
   require_discounted(m, "the fast informed bound");
+  require_iterations(opt, "the fast informed bound");
   const std::size_t ns = m.num_states(), na = m.num_actions(), no = m.num_observations();
   const real gamma = m.discount();
   // Start from QMDP: it lies above FIB's fixed point, which shortens the iteration.
@@ -206,6 +228,7 @@ template <Pomdp M>
     out.iterations = it + 1;
     const bool done = detail::mcqueen_converged(next, out.q, gamma, opt.tolerance);
     std::swap(out.q, next);
+    out.status = done ? solver_status::converged : solver_status::iteration_limit;
     if (done) break;
   }
   detail::mcqueen_shift(out.q, next, gamma, true);

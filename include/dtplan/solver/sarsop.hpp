@@ -26,6 +26,7 @@
 /// - Stops when U(b0) − L(b0) ≤ precision (`gap_reached`), or at the time or trial
 ///   limit with the best bounds so far (`time_limit`, `iteration_limit`).
 #include <dtplan/concepts/pomdp.hpp>
+#include <dtplan/core/error.hpp>
 #include <dtplan/core/progress.hpp>
 #include <dtplan/core/solver_status.hpp>
 #include <dtplan/core/stop_criteria.hpp>
@@ -126,7 +127,11 @@ class sarsop_engine {
     } else {
       const auto goal = require_finite_total_reward(m_, "SARSOP");
       alphas_ = undiscounted_blind_lower_bound(m_, goal);
-      fib = undiscounted_fib_bound(m_, undiscounted_qmdp_bound(m_, goal), opt_.bounds);
+      fib = undiscounted_fib_bound(m_, undiscounted_qmdp_bound(m_, goal, opt_.bounds.max_iterations), opt_.bounds);
+      if (!fib.sound)
+        throw error({.message = "SARSOP: the undiscounted QMDP bound's policy iteration stopped at its cap of " +
+                                std::to_string(opt_.bounds.max_iterations) + " steps, so it is no upper bound",
+                     .hint = "raise sarsop::bounds.max_iterations"});
     }
     auto corners = fib.state_values();
     upper_ = sawtooth_bound(std::move(corners), std::move(fib));

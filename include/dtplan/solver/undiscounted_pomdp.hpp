@@ -163,12 +163,16 @@ template <TabularPomdp M>
 /// Q_MDP(s, a) = R(s, a) + Σ T(s′|s,a) V*_MDP(s′) with V*_MDP by policy iteration from
 /// `a.proper_policy` (exact evaluations by sparse LU). Throws if an iterate is improper, which
 /// the conditions of `analyse_undiscounted` exclude in real arithmetic.
+/// Stopped by `max_iterations` before the policy is stable, the table is only the last policy's Q,
+/// below V*: the result then has status `iteration_limit` and `sound` false, and is no upper bound.
 template <TabularPomdp M>
 [[nodiscard]] q_bound undiscounted_qmdp_bound(const M& m, const undiscounted_analysis& a,
                                               std::size_t max_iterations = 1000) {
   const std::size_t ns = m.num_states(), na = m.num_actions();
   std::vector<action_index> pi = a.proper_policy;
   q_bound q{ns, na, std::vector<real>(ns * na, 0.0), 0};
+  q.status = solver_status::iteration_limit;
+  q.sound = false;
   std::vector<real> v;
   for (std::size_t it = 0; it < max_iterations; ++it) {
     // A policy improved on rounding alone could be improper: check by graph before evaluating.
@@ -207,13 +211,18 @@ template <TabularPomdp M>
       if (row[best] > row[pi[s]] + 1e-12 * scale) pi[s] = static_cast<action_index>(best), changed = true;
     }
     q.iterations = it + 1;
-    if (!changed) break;
+    if (!changed) {
+      q.status = solver_status::converged;
+      q.sound = true;
+      break;
+    }
   }
   return q;
 }
 
 /// The fast informed bound of an undiscounted model, iterated from `start` (Q_MDP): every iterate is
 /// an upper bound, so the iteration stops at `opt.tolerance` change or `opt.max_iterations`.
+/// Only as sound as `start`: from a table that is no bound (`start.sound` false) neither is the result.
 template <TabularPomdp M>
 [[nodiscard]] q_bound undiscounted_fib_bound(const M& m, q_bound start, bound_options opt = {}) {
   const std::size_t ns = m.num_states(), na = m.num_actions(), no = m.num_observations();
@@ -248,6 +257,7 @@ template <TabularPomdp M>
       }
     std::swap(out.q, next);
     out.iterations = it + 1;
+    out.status = change <= opt.tolerance ? solver_status::converged : solver_status::iteration_limit;
     if (change <= opt.tolerance) break;
   }
   return out;
