@@ -13,7 +13,9 @@
 //      bracket π_hi (risk ≤ ε), which the state simulator can execute;
 //   4. if Pmin > ε no policy meets ε under the model's noise: the planned policy is kept and
 //      the outcome says so (the paper's "the robot fails").
-// Every final policy is checked again by the verifier (`p_after`).
+// Every final policy is checked again by the verifier (`p_after`). "Meets ε" is decided on the unfavourable
+// end of a check at precision 1e-12 — the planned policy's too, so a caller's coarse midpoint `p_before`
+// is only reported — with the allowance of `constrained_result::meets_epsilon`.
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/policy/tabular_policy.hpp>
 #include <dtplan/verify/check.hpp>
@@ -81,12 +83,17 @@ template <Mdp M>
   };
   const auto checked = [&](const deterministic_policy& pi) {
     const std::vector<state_label> labels{{"unsafe", [&unsafe](state_index s) { return unsafe.contains(s); }}};
-    return check(induce(m, pi, labels), "P=? [ F \"unsafe\" ]").value;
+    verify_options precise;
+    precise.precision = 1e-12;
+    return check(induce(m, pi, labels), "P=? [ F \"unsafe\" ]", precise);
+  };
+  const auto meets = [&](const check_result& c) {
+    return c.value + c.error_bound <= o.epsilon * (1 + 1e-9) + 2e-12;
   };
   safety_outcome r;
   r.policy = planned;
   r.p_before = r.p_after = p_before;
-  if (p_before <= o.epsilon) {
+  if (meets(checked(planned))) {
     r.safe = true;
     r.reason = "the planned policy meets epsilon";
     return r;
@@ -132,8 +139,9 @@ template <Mdp M>
     r.step = safety_step::failed;
     return r;
   }
-  r.p_after = checked(r.policy);
-  r.safe = r.p_after <= o.epsilon + 1e-9;
+  const check_result after = checked(r.policy);
+  r.p_after = after.value;
+  r.safe = meets(after);
   if (!r.safe && r.step == safety_step::synthesised) r.step = safety_step::failed;
   return r;
 }

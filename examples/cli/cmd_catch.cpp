@@ -169,10 +169,11 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   // ---- unsafe: counterexample, then repair or synthesis
   int status = cli::ok;
   report["epsilon"] = req.epsilon;
-  report["safe"] = unsafe.value <= req.epsilon;
+  const bool planned_safe = unsafe.value + unsafe.error_bound <= req.epsilon;  // the unfavourable end
+  report["safe"] = planned_safe;
   deterministic_policy final_policy = sol.policy;
   std::string final_name = "planned";
-  if (unsafe.value > req.epsilon) {
+  if (!planned_safe) {
     stage("counterexample", "most probable paths into \"unsafe\"");
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", req.epsilon);
@@ -240,7 +241,7 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   const real p_final = final_name == "planned" ? unsafe.value : report["safety"]["p_collision_after"].get<real>();
   report["final_policy"] = final_name;
   report["p_collision_final"] = p_final;
-  report["safe_final"] = p_final <= req.epsilon + 1e-9;
+  report["safe_final"] = final_name == "planned" ? planned_safe : report["safety"]["safe"].get<bool>();
 
   // ---- simulate
   task_simulation_options o = cli::simulation_options_for(config);

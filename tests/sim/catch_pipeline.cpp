@@ -168,3 +168,25 @@ TEST_CASE("the iCub agent (torso free) reaches the paper's workspace cells; with
     CHECK(std::sqrt(detail::distance2(p.hand, t)) < 1e-3);
   }
 }
+
+TEST_CASE("dtplan catch's safety stage: a planned risk is judged by its unfavourable end, not by a midpoint") {
+  // 0: action 0 (reward 1) reaches unsafe 2 with 1/10, the goal 1 otherwise; action 1 (reward 0) the
+  // goal surely. The planned policy takes action 0: P(F unsafe) = 0.1 > ε = 0.1 − 1e-8. A caller's
+  // check at precision 1e-6 may well report the midpoint 0.1 − 2e-8, within its error bound.
+  sparse_mdp_builder b(3, 2);
+  b.add_transition(0, 0, 2, 0.1).add_transition(0, 0, 1, 0.9).set_reward(0, 0, 1.0);
+  b.add_transition(0, 1, 1, 1.0);
+  for (state_index s : {1u, 2u})
+    for (action_index a : {0u, 1u}) b.add_transition(s, a, s, 1.0);
+  b.set_discount(1.0).set_initial_state(0);
+  const sparse_mdp m = std::move(b).build();
+  state_set unsafe(3);
+  unsafe.insert(2);
+  const deterministic_policy planned(std::vector<action_index>{0, 0, 0});
+  const real epsilon = 0.1 - 1e-8;
+  const cli::safety_outcome r = cli::make_safe(m, unsafe, planned, 0.1 - 2e-8, {.epsilon = epsilon});
+  CAPTURE(r.reason);
+  CHECK(r.step != cli::safety_step::none);  // the planned policy does not meet ε
+  if (r.safe) CHECK(reach_unsafe(m, r.policy, unsafe) <= epsilon);
+  CHECK(r.safe);  // action 1 everywhere has risk 0
+}

@@ -49,7 +49,7 @@ TEST_CASE("constrained synthesis on the catch task with the human arm: meets eps
     CHECK(c.status == constrained_status::constrained);
     CHECK(c.meets_epsilon);
     const check_result v = verified_risk(a, c.policy);
-    CHECK(v.value - v.error_bound <= eps + 1e-9);
+    CHECK(v.value + v.error_bound <= eps * (1 + 1e-9) + 2e-12);  // the unfavourable end
     CHECK(c.risk == doctest::Approx(eps).epsilon(1e-6));  // the constraint is active
     CHECK(c.reward <= c.upper_bound + 1e-6 * std::max(1.0, std::abs(c.upper_bound)));
 

@@ -164,6 +164,33 @@ TEST_CASE("Pmin with loops, avoidable states, and infeasible budgets") {
   CHECK(z.policy[0] == 1);
 }
 
+TEST_CASE("constrained synthesis: \"meets ε\" is claimed on the unfavourable end, at any ε") {
+  // 0: action 0 "fast" (reward 1) reaches unsafe 2 with 1/2, the goal 1 otherwise; action 1 "slow"
+  // (reward 0) reaches unsafe with q = 2⁻³¹ ≈ 4.7e-10. Pmin = q: no policy meets ε = 1e-10, and one
+  // that meets ε = 1e-9 takes "slow" (risk q) with probability at least (1/2 − 1e-9)/(1/2 − q).
+  const real q = std::ldexp(1.0, -31);
+  sparse_mdp_builder b(3, 2);
+  b.add_transition(0, 0, 2, 0.5).add_transition(0, 0, 1, 0.5).set_reward(0, 0, 1.0);
+  b.add_transition(0, 1, 2, q).add_transition(0, 1, 1, 1.0 - q);
+  for (state_index s : {1u, 2u})
+    for (action_index a : {0u, 1u}) b.add_transition(s, a, s, 1.0);
+  b.set_discount(1.0).set_initial_state(0);
+  const sparse_mdp m = std::move(b).build();
+  const state_set unsafe = unsafe_of(3, {2});
+  const auto none = solve_constrained(m, unsafe, {.epsilon = 1e-10});
+  CAPTURE(to_string(none.status));
+  CAPTURE(none.checked_risk);
+  CHECK_FALSE(none.meets_epsilon);  // the true risk of any policy is ≥ q > ε
+  CHECK(none.status == constrained_status::infeasible);
+  // Whenever "meets ε" is claimed, the checked risk's upper end is within ε (up to relative rounding).
+  for (real eps : {1e-9, 1e-6, 0.25}) {
+    CAPTURE(eps);
+    const auto r = solve_constrained(m, unsafe, {.epsilon = eps});
+    CHECK(r.meets_epsilon);
+    CHECK(r.checked_risk + r.checked_risk_error <= eps * (1 + 1e-9) + 2e-12);
+  }
+}
+
 TEST_CASE("constrained synthesis: bad input") {
   const sparse_mdp m = retry_model();
   CHECK_THROWS_AS((void)solve_constrained(m, unsafe_of(3, {2}), {.epsilon = 1.5}), error);

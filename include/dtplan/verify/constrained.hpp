@@ -124,7 +124,10 @@ struct constrained_result {
   real risk = 0.0;         ///< J_U(policy), the constrained quantity (exact evaluation)
   real checked_risk = 0.0; ///< P(F unsafe) of `policy` by the verifier
   real checked_risk_error = 0.0;
-  bool meets_epsilon = false;  ///< checked_risk ≤ ε (+ 1e-9 for rounding)
+  /// The verifier proves P(F unsafe) ≤ ε on the unfavourable end: checked_risk + checked_risk_error ≤
+  /// ε(1 + 1e-9) + 2e-12, the allowance being the rounding of a mixture built to risk exactly ε (relative)
+  /// and twice the check's precision 1e-12 (a risk of exactly ε, checked to δ, may show up to ε + 2δ).
+  bool meets_epsilon = false;
   real upper_bound = std::numeric_limits<real>::infinity();  ///< dual bound on the constrained optimum
   real min_risk = 0.0;     ///< Pmin(F unsafe)
   std::size_t relaxed_solves = 0, evaluations = 0;
@@ -580,7 +583,8 @@ template <Mdp M>
                  .found = pctl::detail::number_text(gamma)});
   const sparse_distribution start = detail::start_distribution(m);
   constrained_result r;
-  r.min_risk = min_risk(m, unsafe, o.precision).value;
+  const min_risk_result least = min_risk(m, unsafe, o.precision);
+  r.min_risk = least.value;
 
   struct candidate {
     deterministic_policy policy;
@@ -626,7 +630,7 @@ template <Mdp M>
     const check_result c = check(chain, "P=? [ F \"" + o.unsafe_label + "\" ]", copt);
     r.checked_risk = c.value;
     r.checked_risk_error = c.error_bound;
-    r.meets_epsilon = c.value - c.error_bound <= o.epsilon + 1e-9;
+    r.meets_epsilon = c.value + c.error_bound <= o.epsilon * (1 + 1e-9) + 2 * copt.precision;
     r.policy = std::move(p);
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     return r;
@@ -639,11 +643,10 @@ template <Mdp M>
     r.upper_bound = lo.eval.reward_at_start;
     return finish(randomised_policy(lo.policy));
   }
-  if (r.min_risk - 1e-9 > o.epsilon) {
+  if (least.value - least.error_bound > o.epsilon) {  // proved: even the least risk is above ε
     r.status = constrained_status::infeasible;
-    const min_risk_result mr = min_risk(m, unsafe, o.precision);
-    r.feasible_policy = r.infeasible_policy = mr.policy;
-    return finish(randomised_policy(mr.policy));
+    r.feasible_policy = r.infeasible_policy = least.policy;
+    return finish(randomised_policy(least.policy));
   }
   // A feasible multiplier: grow λ from the scale of the rewards.
   real scale = 1.0;
@@ -686,6 +689,10 @@ template <Mdp M>
   std::vector<state_index> differ;
   for (state_index s = 0; s < n; ++s)
     if (lo.policy[s] != hi->policy[s]) differ.push_back(s);
+  if (differ.empty()) {  // π_lo = π_hi (the lexicographic limit): nothing to mix; meets_epsilon tells
+    if (r.status != constrained_status::iteration_limit) r.status = constrained_status::constrained;
+    return finish(randomised_policy(hi->policy));
+  }
   auto hybrid = [&](std::size_t j) {
     deterministic_policy p = hi->policy;
     for (std::size_t i = 0; i < j; ++i) p.set(differ[i], lo.policy[differ[i]]);
