@@ -43,12 +43,15 @@ if(DTPLAN_INSTALL)
 endif()
 
 # Public benchmark models live outside the project (several carry non-commercial
-# licenses); tests that need them skip themselves when this is empty.
+# licenses); tests that need them are reported skipped by ctest when this is empty
+# or absent, and fail instead with DTPLAN_REQUIRE_BENCHMARK_DATA (option or
+# environment variable; .ci/run turns it on where ../shared is present).
 set(_dtplan_default_data "")
 if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/benchmarks")
   get_filename_component(_dtplan_default_data "${PROJECT_SOURCE_DIR}/../shared/benchmarks" ABSOLUTE)
 endif()
 set(DTPLAN_BENCHMARK_DATA "${_dtplan_default_data}" CACHE PATH "Directory of the public benchmark models (shared/benchmarks)")
+option(DTPLAN_REQUIRE_BENCHMARK_DATA "Tests fail, rather than skip, when benchmark data they need is missing" OFF)
 
 if(DTPLAN_BUILD_TESTS)
   enable_testing()

@@ -7,9 +7,13 @@ include(doctest)
 add_library(dtplan_test_main STATIC test_main.cpp)
 target_link_libraries(dtplan_test_main PUBLIC dtplan::dtplan doctest::doctest)
 target_compile_definitions(dtplan_test_main PUBLIC
-  DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}"
   DTPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   DTPLAN_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# Only test_main.cpp sees where the benchmark data is and whether its absence fails the tests instead of
+# skipping them (the environment variable DTPLAN_REQUIRE_BENCHMARK_DATA overrides the option at run time).
+target_compile_definitions(dtplan_test_main PRIVATE
+  DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}"
+  DTPLAN_REQUIRE_BENCHMARK_DATA_DEFAULT=$<BOOL:${DTPLAN_REQUIRE_BENCHMARK_DATA}>)
 # GCC 12 warns falsely (maybe-uninitialized, restrict) on designated initialisers of aggregates holding strings.
 target_compile_options(dtplan_test_main PUBLIC -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
@@ -20,7 +24,9 @@ foreach(group IN LISTS DTPLAN_TEST_GROUPS)
   if(_sources)
     add_executable(test_${group} ${_sources})
     target_link_libraries(test_${group} PRIVATE dtplan_test_main)
-    doctest_discover_tests(test_${group} TEST_PREFIX "${group}: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    # One ctest test per test case; a skipped test case exits 77 (tests/test_main.cpp), shown as skipped.
+    doctest_discover_tests(test_${group} TEST_PREFIX "${group}: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+      PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endforeach()
 

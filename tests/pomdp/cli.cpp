@@ -32,7 +32,7 @@ std::filesystem::path scratch_dir() {
 }  // namespace
 
 TEST_CASE("dtplan solve on a POMDP: JSON keys, .pomdpx input, exit statuses") {
-  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto dir = scratch_dir();
   const auto tiger = dtplan::test::data_dir() / "tiger.pomdp";
   const auto pomdpx = dir / "tiger.pomdpx";
@@ -105,7 +105,7 @@ TEST_CASE("dtplan solve on a POMDP: JSON keys, .pomdpx input, exit statuses") {
 }
 
 TEST_CASE("dtplan simulate: a written policy earns about its lower bound") {
-  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto dir = scratch_dir();
   const auto tiger = dtplan::test::data_dir() / "tiger.pomdp";
   const auto policy = dir / "tiger.policy";

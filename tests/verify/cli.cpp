@@ -19,7 +19,7 @@ using dtplan::test::tool;
 }  // namespace
 
 TEST_CASE("dtplan check: PRISM files, exit status and JSON keys") {
-  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto dir = dtplan::test::benchmark_file("dtmc/dice");
   DTPLAN_SKIP_UNLESS(dir, "benchmark DTMC dice is absent");
   const std::string files = quoted(*dir / "dice.tra") + " " + quoted(*dir / "dice.lab");
@@ -42,7 +42,7 @@ TEST_CASE("dtplan check: PRISM files, exit status and JSON keys") {
 }
 
 TEST_CASE("dtplan check --model --policy: the induced chain, deterministic and randomised policies") {
-  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto data = dtplan::test::data_dir() / "verify";
   const std::string model = "--model " + quoted(data / "task.mdp");
   const run_result careful = run("check " + model + " --policy " + quoted(data / "careful.csv") + " 'P=? [ F \"collision\" ]' --json");
@@ -60,7 +60,7 @@ TEST_CASE("dtplan check --model --policy: the induced chain, deterministic and r
 }
 
 TEST_CASE("dtplan check: a bound within the error bound is refined, or exits 3 (undecided)") {
-  DTPLAN_SKIP_UNLESS(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   // The symmetric walk on 0..3 (0 and 3 absorbing): from 1, P(F "top") = 1/3, solved by interval
   // iteration (1 and 2 form a cycle).
   const auto dir = std::filesystem::path(DTPLAN_TEST_BINARY_DIR) / "verify_undecided";

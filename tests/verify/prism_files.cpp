@@ -71,11 +71,12 @@ std::vector<reward_structure> to_rewards(const prism_model& m) {
 }  // namespace
 
 TEST_CASE("PRISM benchmark DTMCs: every property agrees with PRISM within 1e-6, inside dtplan's own bound") {
+  DTPLAN_SKIP_UNLESS(test::benchmark_file("dtmc"), "benchmark DTMCs absent");
   for (const benchmark_case& c : cases()) {
     CAPTURE(c.name);
     const auto dir = test::benchmark_file(std::string("dtmc/") + c.name);
     if (!dir) {
-      MESSAGE("skipped: benchmark DTMC " << c.name << " is absent");
+      DTPLAN_PARTLY_ABSENT("benchmark DTMC " << std::string(c.name));
       continue;
     }
     const prism_model m = read_prism(files_of(*dir, c));
