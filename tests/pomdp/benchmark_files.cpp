@@ -3,8 +3,10 @@
 // be consistent (L ≤ SARSOP's U, U ≥ SARSOP's L) and the gap reach SARSOP's precision 1e-3.
 // The slow files are in benchmarks/pomdp.cpp. Skipped when the benchmark files are absent.
 #include "../support.hpp"
+#include "exact_values.hpp"
 
 #include <dtplan/io/cassandra.hpp>
+#include <dtplan/solver/pomdp_evaluation.hpp>
 #include <dtplan/solver/sarsop.hpp>
 
 #include <doctest/doctest.h>
@@ -52,7 +54,7 @@ TEST_CASE("benchmark files: bounds consistent with SARSOP's, precision 1e-3 reac
   for (const auto& f : fast_files) {
     const auto path = test::benchmark_file(f.file);
     if (!path) {
-      MESSAGE("skipped (absent): " << f.file);
+      DTPLAN_PARTLY_ABSENT(std::string(f.file));
       continue;
     }
     CAPTURE(std::string(f.file));
@@ -64,7 +66,24 @@ TEST_CASE("benchmark files: bounds consistent with SARSOP's, precision 1e-3 reac
     const auto rounding = [](real v) { return 0.5e-5 * std::pow(10.0, std::floor(std::log10(std::abs(v)))); };
     CHECK(r.lower <= f.upper + 1e-6 + rounding(f.upper));
     CHECK(r.upper >= f.lower - 1e-6 - rounding(f.lower));
-    CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+    // The policy, executed, earns at least L and at most V* ≤ U — its own α·b would be L by definition.
+    // Exactly by a linear solve on its policy graph where that is small; otherwise by simulation: the
+    // H-step mean's 99.9% interval (3.29 sd/√n) must meet [L, U] shifted by the γ^H tail's range.
+    if (const auto executed = test::policy_graph_value(m, r.policy, 5000)) {
+      MESSAGE(std::string(f.file) << ": policy graph of " << executed->nodes << " beliefs, value " << executed->value);
+      CHECK(executed->value >= r.lower - 1e-7 * std::max(1.0, std::abs(r.lower)));
+      CHECK(executed->value <= r.upper + 1e-7 * std::max(1.0, std::abs(r.upper)));
+    } else {
+      const auto sim = simulate_policy(m, r.policy, {.episodes = 2000, .seed = 17});
+      real rmin = m.reward(0, 0), rmax = rmin;
+      for (auto x : m.rewards()) rmin = std::min(rmin, x), rmax = std::max(rmax, x);
+      const real tail = std::pow(m.discount(), static_cast<real>(sim.horizon)) / (1.0 - m.discount());
+      const real half = sim.half_width * 3.29 / 1.96;
+      MESSAGE(std::string(f.file) << ": simulated " << sim.mean << " +- " << half << " (tail " << tail * rmin << " .. "
+                     << tail * rmax << ")");
+      CHECK(sim.mean + half >= r.lower - tail * rmax);
+      CHECK(sim.mean - half <= r.upper - tail * rmin);
+    }
   }
 }
 

@@ -8,6 +8,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 using namespace dtplan;
 
 TEST_CASE("exact evaluation of fixed policies on tiger has the closed forms") {
@@ -34,9 +36,11 @@ TEST_CASE("the SARSOP policy: exact value, simulation and bounds agree") {
   const auto sim = simulate_policy(m, r.policy, {.episodes = 4000, .horizon = 200, .seed = 7});
   CHECK(sim.episodes == 4000);
   CHECK(sim.half_width > 0.0);
-  // The 95% interval covers the exact value (a fixed seed makes this deterministic).
-  CHECK(sim.low() <= e.upper);
-  CHECK(sim.high() >= e.lower - 0.95 * 0.95);  // horizon 200: tail γ^200·110/(1−γ) < 0.08
+  // The 95% interval covers the 200-step value (a fixed seed makes this deterministic), which differs from the
+  // exact one by the tail γ^200·E[V(b_200)] ∈ γ^200·[−100, 10]/(1−γ) = [−0.0703, 0.0070].
+  const real tail = std::pow(0.95, 200) / (1.0 - 0.95);
+  CHECK(sim.low() <= e.upper + 100.0 * tail);
+  CHECK(sim.high() >= e.lower - 10.0 * tail);
   // Same seed, same answer.
   const auto sim2 = simulate_policy(m, r.policy, {.episodes = 4000, .horizon = 200, .seed = 7});
   CHECK(sim2.mean == sim.mean);

@@ -1,11 +1,13 @@
-// POMCP on tiger: as a belief policy it earns close to V* (19.37) where always listening
-// earns −20; online with particles, the root belief follows the observations.
+// POMCP on tiger: as a belief policy it earns well above every policy blind to the observations,
+// below the exact 30-step optimum; online with particles, the root belief follows the observations.
 #include "problems.hpp"
 
 #include <dtplan/solver/pomcp.hpp>
 #include <dtplan/solver/pomdp_evaluation.hpp>
 
 #include <doctest/doctest.h>
+
+#include <cmath>
 
 using namespace dtplan;
 
@@ -17,12 +19,19 @@ TEST_CASE("POMCP on tiger as a belief policy") {
                                    .seed = 3,
                                    .rollout = [](state_index, std::mt19937_64&) { return action_index{0}; }},
                              m);
-  const auto sim = simulate_policy(m, planner, {.episodes = 20, .horizon = 30, .seed = 11});
-  MESSAGE("POMCP on tiger.95: " << sim.mean << " +- " << sim.half_width);
-  // V*(b0) = 19.37 (exhaustive VI, SARSOP) bounds every policy; a 30-step horizon only lowers the mean further.
-  CHECK(sim.low() <= 19.3722);
-  // Far above any policy that opens blindly (−45/(1−γ) = −900) or never opens (−20).
-  CHECK(sim.mean > 0.0);
+  const auto sim = simulate_policy(m, planner, {.episodes = 50, .horizon = 30, .seed = 11});
+  // Over 30 steps: the optimum V_30(b0) = 14.87 (exhaustive VI) bounds every policy; the best policy that
+  // ignores the observations listens throughout, −(1 − γ³⁰)/(1 − γ) = −15.71 (opening blind costs 45 a time).
+  test::exhaustive_solver exact(m);
+  const real optimum = exact.value({0.5, 0.5}, 30);
+  const real listen_only = -(1.0 - std::pow(0.95, 30)) / (1.0 - 0.95);
+  MESSAGE("POMCP on tiger.95, 30 steps: " << sim.mean << " +- " << sim.half_width << " (optimum " << optimum
+                                          << ", listening only " << listen_only << ")");
+  CHECK(sim.low() <= optimum);
+  // POMCP uses what it hears: its whole 95% interval lies more than 10 above every blind policy. A planner
+  // whose belief ignored the observations could not; nor do weakened ones (measured with this seed: random
+  // rollouts −60 ± 24, 20 simulations a step −23 ± 15).
+  CHECK(sim.low() > listen_only + 10.0);
 }
 
 TEST_CASE("POMCP online: particles follow the observations") {

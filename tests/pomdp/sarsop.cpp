@@ -1,8 +1,10 @@
 // The SARSOP-like solver against independent truth: exhaustive belief-space value
 // iteration (tiger, random POMDPs), the MDP value on a fully observable POMDP, and
 // SARSOP's own recorded bounds.
+#include "exact_values.hpp"
 #include "problems.hpp"
 
+#include <dtplan/model/unroll_horizon.hpp>
 #include <dtplan/solver/sarsop.hpp>
 
 #include <doctest/doctest.h>
@@ -27,8 +29,12 @@ TEST_CASE("SARSOP on tiger brackets the exact value from exhaustive belief-space
     CHECK(r.upper - r.lower <= 1e-3);
     CHECK(r.lower <= hi + 1e-9);
     CHECK(r.upper >= lo - 1e-9);
-    // The policy's value at b0 is the lower bound.
-    CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+    // The policy, executed, earns at least L and at most V* ≤ U: its exact value by a linear solve on its
+    // policy graph, not the α·b of its own vectors.
+    const auto executed = test::policy_graph_value(m, r.policy);
+    REQUIRE(executed);
+    CHECK(executed->value >= r.lower - 1e-7);
+    CHECK(executed->value <= hi + 1e-7);
   }
   // SARSOP's recorded bounds for tiger.95 (facts/sarsop.md): 19.3711 .. 19.3721.
   const auto r = solve(sarsop{}, test::tiger(0.95));
@@ -54,8 +60,10 @@ TEST_CASE("SARSOP with leaf beliefs dropped and recomputed: the same bounds, sti
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     CAPTURE(seed);
     const auto m = test::random_pomdp(6, 3, 4, 0.9, seed);
-    test::exhaustive_solver exact(m);
-    const auto [lo, hi] = exact.bracket(dense(initial_belief(m), 6), 6);
+    // Six steps of exhaustive VI ended at the blind and QMDP bounds: V* within γ⁶·(U0 − L0), about 1.4 wide
+    // here, where ending at the reward range (exhaustive_solver::bracket) left 8 to 10, more than |V*|.
+    const auto [lo, hi] = test::tight_bracket(m, dense(initial_belief(m), 6), 6);
+    CHECK(hi - lo < 1.6);
     const auto kept = solve(sarsop{.precision = 1e-12, .stop = iteration_limit{60}}, m);
     const auto dropped = solve(sarsop{.precision = 1e-12, .stop = iteration_limit{60}, .leaf_belief_budget_mb = 0.0}, m);
     CHECK(dropped.iterations == kept.iterations);
@@ -63,6 +71,17 @@ TEST_CASE("SARSOP with leaf beliefs dropped and recomputed: the same bounds, sti
     CHECK(dropped.upper == doctest::Approx(kept.upper).epsilon(1e-9));
     CHECK(dropped.lower <= hi + 1e-9);
     CHECK(dropped.upper >= lo - 1e-9);
+    // The 6-step problem itself has an exact value (exhaustive VI, no tail): SARSOP on the unrolled model,
+    // with leaf beliefs kept or dropped, reaches it within 1e-6.
+    const real v6 = test::exhaustive_solver(m).value(dense(initial_belief(m), 6), 6);
+    const sparse_pomdp u = unroll_horizon(m, 6);
+    for (double budget_mb : {64.0, 0.0}) {
+      CAPTURE(budget_mb);
+      const auto r = solve(sarsop{.precision = 1e-6, .timeout_s = 20.0, .leaf_belief_budget_mb = budget_mb}, u);
+      CHECK(r.status == solver_status::gap_reached);
+      CHECK(r.lower <= v6 + 1e-9);
+      CHECK(r.upper >= v6 - 1e-9);
+    }
   }
 }
 
@@ -115,7 +134,10 @@ TEST_CASE("SARSOP with delta-dominance pruning keeps sound bounds and reaches th
     CHECK(r.status == solver_status::gap_reached);
     CHECK(r.lower <= hi + 1e-9);
     CHECK(r.upper >= lo - 1e-9);
-    CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+    const auto executed = test::policy_graph_value(m, r.policy);
+    REQUIRE(executed);
+    CHECK(executed->value >= r.lower - 1e-7);
+    CHECK(executed->value <= hi + 1e-7);
   }
   // At one prune δ-dominance keeps a superset of what plain pruning keeps; with δ = 2 (the simplex's L1
   // diameter) it keeps almost everything, so the run ends with at least as many vectors.

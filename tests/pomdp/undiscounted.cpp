@@ -1,6 +1,7 @@
 // Undiscounted POMDPs (γ = 1): SARSOP on models whose absorbing goal makes the total reward
 // finite, against hand-solved values, and the refusal (with the reason) of the others.
 #include "../support.hpp"
+#include "exact_values.hpp"
 #include "problems.hpp"
 
 #include <dtplan/io/cassandra.hpp>
@@ -91,7 +92,12 @@ TEST_CASE("SARSOP on an undiscounted model whose goal absorbs: the tiger that en
   CHECK(r.lower <= exact + 1e-9);
   CHECK(r.upper >= exact - 1e-9);
   CHECK(r.upper - r.lower <= 1e-4);
-  CHECK(value(r.policy, initial_belief(m)) == doctest::Approx(r.lower));
+  // The policy, executed, earns at least L and at most V*: its exact value by a linear solve on its policy
+  // graph (listen until one side leads by the threshold, then open), not the α·b of its own vectors.
+  const auto executed = test::policy_graph_value(m, r.policy);
+  REQUIRE(executed);
+  CHECK(executed->value >= r.lower - 1e-7);
+  CHECK(executed->value <= exact + 1e-7);
   // The policy ends every episode and earns about L.
   const auto sim = simulate_policy(m, r.policy, {.episodes = 4000, .horizon = 500, .seed = 3});
   CHECK(std::abs(sim.mean - r.lower) <= sim.half_width);

@@ -232,7 +232,8 @@ TEST_CASE("inverse_kinematics: with the solver's constraints, feasible starts gi
     converged += r.converged();
   }
   // 72 of 100 with g++ 12 at -O0, -O1 + ASan/UBSan and -O3, and with clang 14 + ASan/UBSan: the
-  // count is deterministic; the rest stall in local optima against a constraint row.
+  // count is deterministic (fixed seed, iteration limit only), so it is asserted exactly; the rest
+  // stall in local optima against a constraint row.
   MESSAGE(converged << " of 100 constrained solves converged from one start");
-  CHECK(converged > 60);
+  CHECK(converged == 72);
 }

@@ -9,10 +9,13 @@
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,6 +68,39 @@ real max_abs_diff(const std::vector<real>& a, const std::vector<real>& b) {
   real d = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
   return d;
+}
+
+// V_π = (I − γ P_π)⁻¹ R_π by a dense LU (Eigen), written here: independent of the library's solvers.
+std::vector<real> dense_policy_value(const sparse_mdp& m, std::span<const action_index> pi) {
+  const auto n = static_cast<Eigen::Index>(m.num_states());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd r(n);
+  for (state_index s = 0; s < m.num_states(); ++s) {
+    r[s] = m.reward(s, pi[s]);
+    for (auto [t, p] : m.transition(s, pi[s])) A(s, t) -= m.discount() * p;
+  }
+  const Eigen::VectorXd v = A.partialPivLu().solve(r);
+  return {v.data(), v.data() + n};
+}
+
+real q_value(const sparse_mdp& m, const std::vector<real>& v, state_index s, action_index a) {
+  real q = m.reward(s, a);
+  for (auto [t, p] : m.transition(s, a)) q += m.discount() * p * v[t];
+  return q;
+}
+
+// V* by policy iteration over dense_policy_value, written here: stops when no action improves any state
+// by more than 1e-12 (then V* − V_π ≤ 1e-12/(1−γ) by the Bellman optimality residual).
+std::vector<real> optimal_values_by_lu(const sparse_mdp& m) {
+  std::vector<action_index> pi(m.num_states(), 0);
+  for (;;) {
+    const std::vector<real> v = dense_policy_value(m, pi);
+    bool improved = false;
+    for (state_index s = 0; s < m.num_states(); ++s)
+      for (action_index a = 0; a < m.num_actions(); ++a)
+        if (q_value(m, v, s, a) > q_value(m, v, s, pi[s]) + 1e-12) pi[s] = a, improved = true;
+    if (!improved) return v;
+  }
 }
 
 }  // namespace
@@ -158,19 +194,43 @@ TEST_CASE("value iteration: tabular fast path and generic path agree on the same
   }
 }
 
-TEST_CASE("value iteration: Jacobi and Gauss–Seidel agree to 1e-9 on random models; bounds are sound") {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const sparse_mdp m = test::random_sparse_mdp(500, 6, 4, seed, 0.99);
-    const auto exact = solve(value_iteration{.epsilon = 1e-12}, m);
+TEST_CASE("value iteration: Jacobi and Gauss–Seidel agree to 1e-9 on random models, bounds are sound") {
+  // V* from outside the library: on small models the best of every deterministic policy, each evaluated by a
+  // dense LU; on the 500-state ones policy iteration over the same dense LU.
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    CAPTURE(seed);
+    const bool small = seed > 3;
+    const sparse_mdp m = small ? test::random_sparse_mdp(6, 3, 3, seed, 0.99) : test::random_sparse_mdp(500, 6, 4, seed, 0.99);
+    std::vector<real> exact;
+    if (small) {
+      // 3⁶ = 729 policies; the optimal one dominates every other in every state.
+      std::vector<action_index> pi(6, 0), best;
+      real best_sum = -1e300;
+      std::vector<real> pointwise_max(6, -1e300);
+      for (int code = 0; code < 729; ++code) {
+        for (int s = 0, c = code; s < 6; ++s, c /= 3) pi[s] = static_cast<action_index>(c % 3);
+        const std::vector<real> v = dense_policy_value(m, pi);
+        const real sum = std::accumulate(v.begin(), v.end(), 0.0);
+        for (int s = 0; s < 6; ++s) pointwise_max[s] = std::max(pointwise_max[s], v[s]);
+        if (sum > best_sum) best_sum = sum, best = pi, exact = v;
+      }
+      REQUIRE(max_abs_diff(exact, pointwise_max) <= 1e-12);
+      CHECK(max_abs_diff(exact, optimal_values_by_lu(m)) <= 1e-9);
+    } else {
+      exact = optimal_values_by_lu(m);
+    }
     const auto j = solve(value_iteration{.epsilon = 1e-6}, m);
     const auto gs = solve(value_iteration{.epsilon = 1e-10, .order = sweep_order::gauss_seidel}, m);
-    REQUIRE(exact.status == solver_status::converged);
+    REQUIRE(j.status == solver_status::converged);
     REQUIRE(gs.status == solver_status::converged);
-    CHECK(max_abs_diff(exact.values, gs.values) <= 1e-9);
-    CHECK(max_abs_diff(exact.values, j.values) <= j.bound + 1e-12);
-    // The greedy policy of a 1e-6 solution is 2ε-optimal: its exact value is within 2e-6 of V*.
-    const auto vpi = evaluate_policy(m, j.policy, m.discount());
-    for (std::size_t s = 0; s < vpi.size(); ++s) CHECK(exact.values[s] - vpi[s] <= 2e-6 + 1e-11);
+    CHECK(max_abs_diff(exact, gs.values) <= gs.bound + 1e-11);
+    CHECK(max_abs_diff(exact, gs.values) <= 1e-9);
+    CHECK(max_abs_diff(exact, j.values) <= j.bound + 1e-11);
+    // The greedy policy of a 1e-6 solution is 2ε-optimal: its exact value (dense LU) is within 2e-6 of V*.
+    const auto vpi = dense_policy_value(m, j.policy.actions());
+    for (std::size_t s = 0; s < vpi.size(); ++s) CHECK(exact[s] - vpi[s] <= 2e-6 + 1e-11);
+    // The library's sparse-LU evaluation agrees with the dense one.
+    CHECK(max_abs_diff(evaluate_policy(m, j.policy, m.discount()), vpi) <= 1e-9);
   }
 }
 
