@@ -23,9 +23,13 @@
 //   report    NAME.json (and stdout with --json) with states, actions, observations,
 //             domain_time_s, policy_time_s, catch_rate, collision_rate, steps_to_catch_mean,
 //             steps_to_catch_median, p_collision, dtmc_states, dtmc_transitions, check_time_s.
+// A configuration of the authors' protocol ("protocol": "authors") runs their pipeline instead
+// (catch_authors.hpp): their planner's ties, their simulator, the chain their model checker was
+// given (NAME.authors.pm), under the same keys plus "protocol" and "authors_chains".
 // POMDP configurations stop after solve: their policies act on beliefs (check and simulate
 // are null). Progress lines go to stderr. Exit status 0 (1 when the final policy is unsafe
 // beyond ε: nothing repaired it, or no policy can meet ε), 2 on bad input.
+#include "catch_authors.hpp"
 #include "catch_safety.hpp"
 #include "command.hpp"
 #include "simulate_common.hpp"
@@ -62,7 +66,7 @@ namespace fs = std::filesystem;
 
 struct catch_request {
   std::string config, out = "out", agent = "grid", model_files = "all";
-  std::size_t episodes = 1000, steps = 30, repair_iterations = 10;
+  std::size_t episodes = 1000, steps = 0, repair_iterations = 10;  // steps 0: 30, or 1000 for the authors' protocol
   std::uint64_t seed = 1;
   double epsilon = 0.05, timeout_s = 60.0, precision = 1e-3;
   bool json = false, no_repair = false;
@@ -141,7 +145,8 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   const check_result goal = check(chain, "P=? [ F \"goal\" ]");
   const double check_s = seconds_since(check_start);
   std::vector<real> by_steps;
-  for (std::size_t k = 1; k <= req.steps; ++k)
+  const std::size_t max_k = req.steps ? req.steps : 30;
+  for (std::size_t k = 1; k <= max_k; ++k)
     by_steps.push_back(check(chain, "P=? [ F<=" + std::to_string(k) + " \"unsafe\" ]").value);
   report["p_collision"] = unsafe.value;
   report["p_collision_error"] = unsafe.error_bound;
@@ -303,7 +308,7 @@ int run(const catch_request& req) {
   const std::string name = config.name.empty() ? fs::path(req.config).stem().string() : config.name;
   fs::create_directories(req.out);
   const fs::path base = fs::path(req.out) / name;
-  nlohmann::json report{{"config", req.config}, {"name", name}, {"model", config.model}};
+  nlohmann::json report{{"config", req.config}, {"name", name}, {"model", config.model}, {"protocol", config.protocol}};
   int status = cli::ok;
   with_task(config, [&](const auto& task) {
     using task_type = std::decay_t<decltype(task)>;
@@ -333,7 +338,10 @@ int run(const catch_request& req) {
         write_pomdp(full, fs::path(base.string() + ".pomdp"));
         write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
       }
-      status = run_mdp(req, config, task, tables, base, report);
+      if constexpr (is_authors_task<task_type>)
+        status = cli::run_authors(config, task, tables, base, req.steps ? req.steps : 1000, req.epsilon, report);
+      else
+        status = run_mdp(req, config, task, tables, base, report);
     }
   });
   report["total_time_s"] = seconds_since(start);
@@ -370,7 +378,8 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--agent", r->agent, "simulated agent: grid (default) or icub")->check(CLI::IsMember({"grid", "icub"}));
        cmd->add_option("--epsilon", r->epsilon, "the policy is unsafe when P(collision) > E (default 0.05)")
            ->check(CLI::Range(0.0, 1.0));
-       cmd->add_option("--steps", r->steps, "Figure 7a: P(collision within k steps) for k = 1..K (default 30)");
+       cmd->add_option("--steps", r->steps,
+                       "Figure 7a: P(collision within k steps) for k = 1..K (default 30; 1000 for the authors' protocol)");
        cmd->add_option("--timeout", r->timeout_s, "POMDP: solver time limit in seconds (default 60)");
        cmd->add_option("--precision", r->precision, "POMDP: target bound gap (default 1e-3)");
        cmd->add_option("--repair-iterations", r->repair_iterations,

@@ -4,9 +4,10 @@
 // the JSON of a simulation result.
 //
 // Noise: the configuration's /noise is in trajectory samples (the model's units); the
-// simulator's continuous noise is in metres, σ_m = σ · (metres per sample) on each coordinate
-// (|velocity| for a line, else 0.02 m), and μ_m = μ · (metres per sample) along the line's
-// direction (a shifted trajectory). --sigma-m / --mu-m override them.
+// simulator's continuous noise is in metres: /simulator/noise when given (its unit named, m or
+// cm), else σ_m = σ · (metres per sample) on each coordinate (|velocity| for a line, else
+// 0.02 m) and μ_m = μ · (metres per sample) along the line's direction (a shifted trajectory).
+// --sigma-m / --mu-m override both; /simulator/loop lets the trajectory loop.
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/kinematics/icub_arm.hpp>
@@ -34,8 +35,11 @@ inline real metres_per_sample(const task_config& c) {
 inline task_simulation_options simulation_options_for(const task_config& c, std::optional<double> sigma_m = {},
                                                  std::optional<double> mu_m = {}) {
   task_simulation_options o;
-  o.sigma = sigma_m ? *sigma_m : c.noise.sigma * metres_per_sample(c);
-  const real mu = mu_m ? *mu_m : c.noise.mu * metres_per_sample(c);
+  const real sigma_config = c.simulator.noise_given ? c.simulator.sigma_m : c.noise.sigma * metres_per_sample(c);
+  const real mu_config = c.simulator.noise_given ? c.simulator.mu_m : c.noise.mu * metres_per_sample(c);
+  o.sigma = sigma_m ? *sigma_m : sigma_config;
+  const real mu = mu_m ? *mu_m : mu_config;
+  o.loop = c.simulator.loop;
   const point<3> dir = c.trajectory.type == "line" ? c.trajectory.direction : point<3>{1.0, 0.0, 0.0};
   for (std::size_t i = 0; i < 3; ++i) o.mu[i] = mu * dir[i];
   return o;
@@ -121,6 +125,9 @@ inline nlohmann::json simulation_json(const task_simulation_result& r, const tas
           {"catches", r.catches},
           {"collisions", r.collisions},
           {"misses", r.misses},
+          {"censored", r.censored},
+          {"step_limited", r.misses - r.censored},
+          {"loop", o.loop},
           {"catch_rate", r.catch_rate},
           {"catch_rate_95", {r.catch_95.lower, r.catch_95.upper}},
           {"collision_rate", r.collision_rate},

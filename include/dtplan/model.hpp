@@ -11,6 +11,7 @@
 #include <dtplan/model/sparse_mdp.hpp>
 #include <dtplan/model/small_distribution.hpp>
 #include <dtplan/model/sparse_pomdp.hpp>
+#include <dtplan/model/task_layout.hpp>
 #include <dtplan/model/task_mdp.hpp>
 #include <dtplan/model/task_pomdp.hpp>
 #include <dtplan/model/task_state.hpp>

@@ -346,7 +346,7 @@ fs::path small_mdp_config() {
   replace("\"min\": [-0.13, 0.57, 0.22]", "\"min\": [-0.07, 0.57, 0.30]");
   replace("\"max\": [0.13, 0.61, 0.48]", "\"max\": [-0.01, 0.57, 0.36]");
   replace("\"samples\": 9", "\"samples\": 5");
-  replace("\"hand\": [0.01, 0.61, 0.36]", "\"hand\": [-0.01, 0.57, 0.36]");
+  replace("\"hand\": [0.13, 0.61, 0.48]", "\"hand\": [-0.01, 0.57, 0.36]");
   const fs::path p = scratch() / "small_arm_s2.json";
   std::ofstream(p) << text;
   return p;

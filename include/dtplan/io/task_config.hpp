@@ -24,6 +24,20 @@
 ///   "start": { "hand": [0.01, 0.61, 0.36] },
 ///   "observation": { "mu": 0, "sigma": 1, "neighbours": 7 } }
 /// ```
+/// Units: the model's noise (/noise, and the authors' chain noise /check) is in trajectory
+/// samples (`"unit": "samples"`, the only unit it takes); the simulator's ball noise
+/// (/simulator/noise) is in metres (`"unit": "m"`, or `"cm"`, converted), and a σ of more than
+/// 0.5 m there is refused as a unit mix-up. The simulator's noise defaults to the model's,
+/// σ · metres per sample.
+///
+/// `"protocol": "authors"` composes the task of the paper's authors' code (their `develop`
+/// branch; `problems/authors_protocol.hpp`): robot-major state order, the ball static inside
+/// the MDP, state rewards repeated in absorbing states, distances in /reward/distance_scale
+/// units; with /start/state (the authors' start index), /trajectory/bump (their deterministic
+/// bump: sigma in samples, vector in metres per unit of density) and /check (initial_state, mu,
+/// sigma: the chain their model checker was given). `"protocol": "dtplan"` (the default) is
+/// dtplan's own model of a moving, noisy ball.
+///
 /// Trajectory types: `line` (start, direction, velocity, samples), `ellipse` (centre,
 /// semi_axes [a, b], u, v, start_angle, angle_step, samples) and `polyline` (points, samples).
 /// `distance_scale` 0 means the diagonal of the workspace box in the chosen norm. `observation`
@@ -41,6 +55,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -76,6 +91,9 @@ struct task_config {
     real angle_step = std::numbers::pi / 8.0;
     // polyline
     std::vector<point<3>> points{};
+    // line: the authors' deterministic bump (0: none)
+    real bump_sigma = 0.0;
+    point<3> bump{0.0, 0.0, 0.0};
   };
   struct noise_values {
     real mu = 0.0;       ///< in trajectory samples
@@ -94,6 +112,7 @@ struct task_config {
     real unsafe = 50.0;        ///< c_u (the penalty is -c_u)
     real goal = 500.0;         ///< c_g
     real distance_scale = 0.0; ///< 0: the workspace diagonal
+    int digits = 0;            ///< protocol "authors": rewards rounded to this many significant digits (0: exact)
   };
   struct controller_values {
     std::string type = "ideal";  ///< "ideal" or "cartesian"
@@ -106,10 +125,22 @@ struct task_config {
     real sigma = 1.0;
     std::size_t neighbours = 7;
   };
+  struct simulator_values {
+    bool noise_given = false;  ///< /simulator/noise present: else the model's σ · metres per sample
+    real sigma_m = 0.0;        ///< m, on each coordinate
+    real mu_m = 0.0;           ///< m, along the line of motion
+    bool loop = false;         ///< the trajectory starts again after its last sample (the authors' simulator)
+  };
+  struct check_values {
+    std::size_t initial_state = 0;  ///< the authors' chain: `s : [0..N+1] init` this
+    real mu = 0.0;                  ///< samples
+    real sigma = 1.0;               ///< samples
+  };
 
   std::string name{};
   std::string description{};
   std::string model = "mdp";  ///< "mdp" or "pomdp"
+  std::string protocol = "dtplan";  ///< "dtplan" or "authors"
   workspace_values workspace{};
   action_values action{};
   trajectory_values trajectory{};
@@ -121,7 +152,10 @@ struct task_config {
   real discount = 0.95;
   controller_values controller{};
   point<3> start_hand{0.01, 0.61, 0.36};
+  std::optional<std::size_t> start_state{};  ///< the authors' start index (protocol "authors")
   observation_values observation{};
+  simulator_values simulator{};
+  check_values check{};
   std::string source{};  ///< the file it was read from
 };
 
@@ -243,6 +277,14 @@ class config_reader {
     out = tmp;
   }
 
+  /// A noise given in trajectory samples: "unit", when present, must say so.
+  void samples_unit(const json& j, const std::string& pointer) const {
+    const json* v = find(j, "unit");
+    if (!v || (v->is_string() && v->get<std::string>() == "samples")) return;
+    fail(pointer + "/unit", "\"samples\" (this noise is in trajectory samples)", *v,
+         "a noise in metres belongs to the simulator: /simulator/noise with \"unit\": \"m\"");
+  }
+
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
 
  private:
@@ -251,11 +293,13 @@ class config_reader {
 
 inline void read_config_body(const json& root, task_config& c, const config_reader& r) {
   constexpr real big = 1e6;
-  r.object(root, "", {"name", "description", "model", "workspace", "action", "trajectory", "noise", "human", "ball",
-                      "catch", "reward", "discount", "controller", "start", "observation"});
+  r.object(root, "", {"name", "description", "model", "protocol", "workspace", "action", "trajectory", "noise",
+                      "human", "ball", "catch", "reward", "discount", "controller", "start", "observation",
+                      "simulator", "check"});
   r.text(root, "name", "", c.name);
   r.text(root, "description", "", c.description);
   r.choice(root, "model", "", c.model, {"mdp", "pomdp"});
+  r.choice(root, "protocol", "", c.protocol, {"dtplan", "authors"});
   if (const json* w = config_reader::find(root, "workspace")) {
     r.object(*w, "/workspace", {"min", "max", "step", "grasp_states"});
     r.numbers(*w, "min", "/workspace", c.workspace.min, -big, big);
@@ -282,10 +326,15 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     if (!t->is_object()) r.fail(p, "an object", *t);
     r.choice(*t, "type", p, c.trajectory.type, {"line", "ellipse", "polyline"});
     if (c.trajectory.type == "line") {
-      r.object(*t, p, {"type", "samples", "start", "direction", "velocity"});
+      r.object(*t, p, {"type", "samples", "start", "direction", "velocity", "bump"});
       r.numbers(*t, "start", p, c.trajectory.start, -big, big);
       r.unit(*t, "direction", p, c.trajectory.direction);
       r.number(*t, "velocity", p, c.trajectory.velocity, -1.0, 1.0);
+      if (const json* b = config_reader::find(*t, "bump")) {
+        r.object(*b, p + "/bump", {"sigma", "vector"});
+        r.number(*b, "sigma", p + "/bump", c.trajectory.bump_sigma, 0.0, 1000.0);
+        r.numbers(*b, "vector", p + "/bump", c.trajectory.bump, -1.0, 1.0);
+      }
     } else if (c.trajectory.type == "ellipse") {
       r.object(*t, p, {"type", "samples", "centre", "semi_axes", "u", "v", "start_angle", "angle_step"});
       r.numbers(*t, "centre", p, c.trajectory.centre, -big, big);
@@ -310,7 +359,8 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     r.count(*t, "samples", p, c.trajectory.samples, 1, 100'000'000);
   }
   if (const json* n = config_reader::find(root, "noise")) {
-    r.object(*n, "/noise", {"mu", "sigma", "neighbours"});
+    r.object(*n, "/noise", {"mu", "sigma", "neighbours", "unit"});
+    r.samples_unit(*n, "/noise");
     r.number(*n, "mu", "/noise", c.noise.mu, -1000.0, 1000.0);
     r.number(*n, "sigma", "/noise", c.noise.sigma, 0.0, 1000.0);
     r.count(*n, "neighbours", "/noise", c.noise.neighbours, 1, 63, true);
@@ -331,7 +381,10 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     r.number(*k, "distance", "/catch", c.catch_distance, 0.0, 10.0);
   }
   if (const json* w = config_reader::find(root, "reward")) {
-    r.object(*w, "/reward", {"norm", "weights", "unsafe", "goal", "distance_scale"});
+    r.object(*w, "/reward", {"norm", "weights", "unsafe", "goal", "distance_scale", "digits"});
+    std::size_t digits = static_cast<std::size_t>(c.reward.digits);
+    r.count(*w, "digits", "/reward", digits, 0, 17);
+    c.reward.digits = static_cast<int>(digits);
     r.choice(*w, "norm", "/reward", c.reward.norm, {"l1", "l2"});
     r.numbers(*w, "weights", "/reward", c.reward.weights, -big, big);
     r.number(*w, "unsafe", "/reward", c.reward.unsafe, 0.0, big);
@@ -347,8 +400,40 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     r.choice(*k, "version", "/controller", c.controller.version, {"1.0", "1.7", "2.0", "2.5", "3.0"});
   }
   if (const json* s = config_reader::find(root, "start")) {
-    r.object(*s, "/start", {"hand"});
+    r.object(*s, "/start", {"hand", "state"});
     r.numbers(*s, "hand", "/start", c.start_hand, -big, big);
+    if (config_reader::find(*s, "state")) {
+      std::size_t index = 0;
+      r.count(*s, "state", "/start", index, 0, 4'000'000'000);
+      c.start_state = index;
+    }
+  }
+  if (const json* m = config_reader::find(root, "simulator")) {
+    r.object(*m, "/simulator", {"noise", "loop"});
+    r.boolean(*m, "loop", "/simulator", c.simulator.loop);
+    if (const json* n = config_reader::find(*m, "noise")) {
+      const std::string p = "/simulator/noise";
+      r.object(*n, p, {"mu", "sigma", "unit"});
+      std::string unit = "m";
+      r.choice(*n, "unit", p, unit, {"m", "cm"});
+      const real scale = unit == "cm" ? 0.01 : 1.0;
+      real sigma = 0.0, mu = 0.0;
+      r.number(*n, "sigma", p, sigma, 0.0, 1000.0);
+      r.number(*n, "mu", p, mu, -1000.0, 1000.0);
+      if (sigma * scale > 0.5)
+        r.fail(p + "/sigma", "a standard deviation of the ball's position in " + unit + " (at most 0.5 m)", (*n)["sigma"],
+               "the simulator's noise is in metres (or \"unit\": \"cm\"); the model's /noise is in trajectory samples");
+      c.simulator.noise_given = true;
+      c.simulator.sigma_m = sigma * scale;
+      c.simulator.mu_m = mu * scale;
+    }
+  }
+  if (const json* k = config_reader::find(root, "check")) {
+    r.object(*k, "/check", {"initial_state", "mu", "sigma", "unit"});
+    r.samples_unit(*k, "/check");
+    r.count(*k, "initial_state", "/check", c.check.initial_state, 0, 4'000'000'000);
+    r.number(*k, "mu", "/check", c.check.mu, -1000.0, 1000.0);
+    r.number(*k, "sigma", "/check", c.check.sigma, 0.0, 1000.0, true);
   }
   if (const json* o = config_reader::find(root, "observation")) {
     r.object(*o, "/observation", {"mu", "sigma", "neighbours"});

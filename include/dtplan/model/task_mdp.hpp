@@ -42,6 +42,10 @@
 /// Cartesian controller), and the end of the trajectory (the last sample of a moving object). The reward of a step is the reward component
 /// r(s, a, s′) taken in expectation: R(s, a) = Σ T(s′|s, a) r(s, a, s′).
 ///
+/// Optional slots (`model/task_layout.hpp`): `state_order`, `object_motion` and `terminal_reward`
+/// change the numbering, the object's motion inside the model and what absorbing states earn;
+/// their defaults are what this comment describes, and the authors' protocol is the other choice of each.
+///
 /// Complexity: construction O(|cells|·K) (per cell–sample flags and distances are computed
 /// once) plus one controller call per cell and move (its outcomes are tabulated); `transition`
 /// and `reward` O(outcomes · noise offsets) without allocation and without calling the controller.
@@ -53,6 +57,7 @@
 #include <dtplan/core/sparse_distribution.hpp>
 #include <dtplan/model/human_model.hpp>
 #include <dtplan/model/small_distribution.hpp>
+#include <dtplan/model/task_layout.hpp>
 #include <dtplan/model/task_state.hpp>
 
 #include <array>
@@ -123,6 +128,15 @@ class mdp {
   using controller_type = typename C::controller;
   using reward_type = typename C::reward;
   using distribution_type = small_distribution<64>;
+  using state_order_type = typename detail::state_order_of<C>::type;
+  using object_motion_type = typename detail::object_motion_of<C>::type;
+  using terminal_reward_type = typename detail::terminal_reward_of<C>::type;
+  static constexpr bool robot_major = std::same_as<state_order_type, robot_major_order>;
+  static constexpr bool static_motion = std::same_as<object_motion_type, static_object>;
+  static constexpr bool repeat_reward = std::same_as<terminal_reward_type, repeat_state_reward>;
+  static_assert(robot_major || std::same_as<state_order_type, sample_major_order>, "unknown state_order slot");
+  static_assert(static_motion || std::same_as<object_motion_type, advancing_object>, "unknown object_motion slot");
+  static_assert(repeat_reward || std::same_as<terminal_reward_type, zero_after_terminal>, "unknown terminal_reward slot");
 
   /// The values of the components and of the task, for designated initialisers.
   struct parameters {
@@ -165,6 +179,10 @@ class mdp {
 
   /// The state's (cell, grasp, sample). Precondition: s < num_states().
   [[nodiscard]] parts decode(state_index s) const noexcept {
+    if constexpr (robot_major) {
+      const std::size_t robot = s / samples_;
+      return {cell_of_robot_[robot >> 1], (robot & 1u) != 0, s - robot * samples_};
+    }
     if (p_.grasp == grasp_states::all) {  // 32-bit division: the hot path of every implicit sweep
       const auto n = static_cast<std::uint32_t>(cells_);
       const std::uint32_t rest = s / n;
@@ -178,6 +196,7 @@ class mdp {
   /// The index of (cell, grasp, sample), or nothing when that grasp-on state does not exist.
   [[nodiscard]] std::optional<state_index> index_of(std::size_t cell, bool grasp, std::size_t sample) const {
     if (cell >= cells_ || sample >= samples_) return std::nullopt;
+    if constexpr (robot_major) return successor(cell, grasp, sample);
     if (p_.grasp == grasp_states::all)
       return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * (samples_ - 1 - sample)));
     if (!grasp) return static_cast<state_index>(cell + cells_ * (samples_ - 1 - sample));
@@ -187,9 +206,7 @@ class mdp {
   }
 
   /// The action's move and grasp bit. Precondition: a < num_actions().
-  [[nodiscard]] task_action action(action_index a) const {
-    return {p_.moves[a % p_.moves.size()], a >= p_.moves.size()};
-  }
+  [[nodiscard]] task_action action(action_index a) const { return {p_.moves[move_of(a)], grasp_of(a)}; }
 
   /// The state spelled out (positions, distances, flags).
   [[nodiscard]] task_state state(state_index s) const { return state_of(decode(s)); }
@@ -219,16 +236,16 @@ class mdp {
 
   /// r(s, a, s′): the reward component on one transition (0 from a terminal state).
   [[nodiscard]] real transition_reward(state_index s, action_index a, state_index next) const {
-    if (is_terminal(s)) return 0.0;
+    if (is_terminal(s)) return repeat_reward ? static_cast<real>(p_.reward(state(s), action(a), state(s))) : 0.0;
     return static_cast<real>(p_.reward(state(s), action(a), state(next)));
   }
 
   /// R(s, a) = Σ T(s′ | s, a) r(s, a, s′).
   [[nodiscard]] real reward(state_index s, action_index a) const {
     const parts q = decode(s);
-    if (terminal(q)) return 0.0;
     const task_state from = state_of(q);
     const task_action act = action(a);
+    if (terminal(q)) return repeat_reward ? static_cast<real>(p_.reward(from, act, from)) : 0.0;
     real r = 0.0;
     for_each_successor(q, a, [&](state_index, real p, const parts& n) {
       r += p * static_cast<real>(p_.reward(from, act, state_of(n)));
@@ -242,14 +259,14 @@ class mdp {
   [[nodiscard]] state_index sample_transition(state_index s, action_index a, Rng& rng) const {
     const parts q = decode(s);
     if (terminal(q)) return s;
-    const bool grasp = a >= p_.moves.size();
-    if (grasp && !q.grasp && catchable(q.cell, q.sample)) return *index_of(q.cell, true, q.sample);
+    const bool grasp = grasp_of(a);
+    if (!static_motion && grasp && !q.grasp && catchable(q.cell, q.sample)) return *index_of(q.cell, true, q.sample);
     std::uniform_real_distribution<real> u(0.0, 1.0);
     std::size_t cell = 0;
     if constexpr (detail::deterministic_grid_controller<controller_type>) {
-      cell = next_cell_[q.cell * p_.moves.size() + a % p_.moves.size()];
+      cell = next_cell_[q.cell * p_.moves.size() + move_of(a)];
     } else {
-      const std::size_t row = q.cell * p_.moves.size() + a % p_.moves.size();
+      const std::size_t row = q.cell * p_.moves.size() + move_of(a);
       real x = u(rng), acc = 0.0;
       for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i) {
         cell = outcome_cells_[i];  // rounding: the last outcome takes the remainder
@@ -267,6 +284,7 @@ class mdp {
         break;
       }
     }
+    if (static_motion && cell == q.cell) return s;  // a move left in place keeps the whole state
     return successor(cell, grasp, k);
   }
 
@@ -308,8 +326,22 @@ class mdp {
   /// Calls f(next, probability, parts of next) for every successor of the non-terminal q under a.
   template <class F>
   void for_each_successor(const parts& q, action_index a, F&& f) const {
-    const std::size_t m = a % p_.moves.size();
-    const bool grasp = a >= p_.moves.size();
+    const std::size_t m = move_of(a);
+    const bool grasp = grasp_of(a);
+    if constexpr (static_motion) {  // the hand moves, the grasp flag is set, the object stays
+      const auto add_cell = [&](std::size_t cell, real pc) {
+        if (cell == q.cell) f(successor(q.cell, q.grasp, q.sample), pc, q);
+        else f(successor(cell, grasp, q.sample), pc, parts{cell, grasp, q.sample});
+      };
+      const std::size_t row = q.cell * p_.moves.size() + m;
+      if constexpr (detail::deterministic_grid_controller<controller_type>) {
+        add_cell(next_cell_[row], 1.0);
+      } else {
+        for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i)
+          add_cell(outcome_cells_[i], outcome_probabilities_[i]);
+      }
+      return;
+    }
     if (grasp && !q.grasp && catchable(q.cell, q.sample)) {  // inelastic contact: grasp at this step
       f(*index_of(q.cell, true, q.sample), 1.0, parts{q.cell, true, q.sample});
       return;
@@ -332,12 +364,23 @@ class mdp {
   [[nodiscard]] bool catchable(std::size_t cell, std::size_t k) const noexcept {
     return (flags_[cell + cells_ * k] & catchable_bit) != 0;
   }
-  [[nodiscard]] bool is_last_sample(std::size_t k) const noexcept { return samples_ > 1 && k + 1 == samples_; }
+  [[nodiscard]] bool is_last_sample(std::size_t k) const noexcept {
+    return !static_motion && samples_ > 1 && k + 1 == samples_;
+  }
+  [[nodiscard]] std::size_t move_of(action_index a) const noexcept {
+    if constexpr (robot_major) return a / 2;
+    return a % p_.moves.size();
+  }
+  [[nodiscard]] bool grasp_of(action_index a) const noexcept {
+    if constexpr (robot_major) return (a & 1u) != 0;
+    return a >= p_.moves.size();
+  }
   [[nodiscard]] bool terminal(const parts& q) const noexcept {
     const std::uint8_t f = flags_[q.cell + cells_ * q.sample];
     return (q.grasp && (f & catchable_bit)) || (f & unsafe_bit) || is_last_sample(q.sample);
   }
   [[nodiscard]] state_index successor(std::size_t cell, bool grasp, std::size_t k) const noexcept {
+    if constexpr (robot_major) return static_cast<state_index>((robot_of_cell_[cell] * 2 + (grasp ? 1 : 0)) * samples_ + k);
     if (p_.grasp == grasp_states::all)
       return static_cast<state_index>(cell + cells_ * ((grasp ? 1 : 0) + 2 * (samples_ - 1 - k)));
     if (grasp && catchable(cell, k)) return grasp_on_index_[cell + cells_ * k];
@@ -353,6 +396,9 @@ class mdp {
     if (p_.trajectory.num_samples() == 0)
       throw error({.message = "the task's trajectory has no samples", .expected = "at least one sample"});
     if (p_.moves.empty()) throw error({.message = "the task has no moves", .expected = "at least one hand move"});
+    if (robot_major && p_.grasp != grasp_states::all)
+      throw error({.message = "the robot-major state order numbers every grasp-on state",
+                   .expected = "grasp_states::all", .found = "grasp_states::graspable"});
     if (!(p_.discount > 0.0 && p_.discount <= 1.0))
       throw error({.message = "invalid discount", .expected = "a discount in (0, 1]",
                    .found = std::to_string(p_.discount)});
@@ -382,6 +428,16 @@ class mdp {
                    .hint = "use a coarser workspace grid or fewer trajectory samples"});
     hand_.resize(cells_);
     for (std::size_t c = 0; c < cells_; ++c) hand_[c] = p_.workspace.representative(c);
+    if constexpr (robot_major) {  // the authors' robot index: x slowest, z fastest
+      robot_of_cell_.resize(cells_);
+      cell_of_robot_.resize(cells_);
+      for (std::size_t c = 0; c < cells_; ++c) {
+        const auto d = p_.workspace.cell_of(c);
+        const std::size_t r = (d[0] * p_.workspace.count(1) + d[1]) * p_.workspace.count(2) + d[2];
+        robot_of_cell_[c] = static_cast<std::uint32_t>(r);
+        cell_of_robot_[r] = static_cast<std::uint32_t>(c);
+      }
+    }
     ball_.resize(samples_);
     target_.resize(samples_);
     for (std::size_t k = 0; k < samples_; ++k) {
@@ -438,8 +494,8 @@ class mdp {
     next_samples_.assign(samples_, {});
     for (std::size_t k = 0; k < samples_; ++k) {
       auto& out = next_samples_[k];
-      if (samples_ == 1) {
-        out.push_back({0, 1.0});
+      if (samples_ == 1 || static_motion) {
+        out.push_back({static_motion ? k : 0, 1.0});
         continue;
       }
       real total = 0.0;
@@ -495,6 +551,7 @@ class mdp {
   std::vector<point<3>> hand_, ball_, target_;
   std::vector<std::uint8_t> flags_;
   std::vector<float> human_distance_;
+  std::vector<std::uint32_t> robot_of_cell_, cell_of_robot_;  ///< robot-major order: cell ↔ the authors' index / 2
   std::vector<state_index> grasp_on_index_;
   std::vector<std::uint32_t> grasp_on_pair_;
   std::vector<std::vector<std::pair<std::size_t, real>>> next_samples_;

@@ -10,6 +10,8 @@
 /// generic lambda serves every configuration. With `"controller": {"type": "cartesian"}` the
 /// task is built in the iCub root frame (`config_in_root_frame`) with the Cartesian controller of
 /// the configured arm (torso free, the simulator's home posture); f must then accept those types too.
+/// With `"protocol": "authors"` it is `mdp<authors_configured_task<Norm>>`: the same components
+/// with the authors' state order, static ball and state rewards (`model/task_layout.hpp`).
 #include <dtplan/controller/ideal_controller.hpp>
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/task_config.hpp>
@@ -67,6 +69,23 @@ struct configured_task {
   using reward = weighted_sum<distance_cost<Norm>, unsafe_penalty, goal_bonus>;
 };
 
+/// The composition of the paper's authors' code (`"protocol": "authors"`): dtplan's components
+/// with the authors' numbering, a ball that stays at its sample inside the MDP, and a reward
+/// earned per state, kept in the absorbing collision and goal states.
+template <class Norm>
+struct authors_configured_task : configured_task<Norm, ideal_controller> {
+  using reward = state_reward<Norm>;
+  using state_order = robot_major_order;
+  using object_motion = static_object;
+  using terminal_reward = repeat_state_reward;
+};
+
+/// Whether T is the task of an authors'-protocol configuration.
+template <class T>
+inline constexpr bool is_authors_task = false;
+template <class Norm>
+inline constexpr bool is_authors_task<mdp<authors_configured_task<Norm>>> = true;
+
 namespace detail {
 
 [[noreturn]] inline void config_error(const task_config& c, const std::string& pointer, const std::string& what,
@@ -93,7 +112,8 @@ inline std::string text_of(const point<3>& p) {
 }
 
 /// The hand moves of a configuration in grid steps: per axis the values min, min + step, ...,
-/// max of /action, each a whole number of workspace steps; all combinations, x fastest.
+/// max of /action, each a whole number of workspace steps; all combinations, x fastest (z fastest,
+/// x slowest for `"protocol": "authors"`, their action order).
 [[nodiscard]] inline std::vector<std::array<int, 3>> configured_moves(const task_config& c) {
   std::array<std::vector<int>, 3> axis;
   for (std::size_t i = 0; i < 3; ++i) {
@@ -116,6 +136,12 @@ inline std::string text_of(const point<3>& p) {
     }
   }
   std::vector<std::array<int, 3>> moves;
+  if (c.protocol == "authors") {
+    for (int x : axis[0])
+      for (int y : axis[1])
+        for (int z : axis[2]) moves.push_back({x, y, z});
+    return moves;
+  }
   for (int z : axis[2])
     for (int y : axis[1])
       for (int x : axis[0]) moves.push_back({x, y, z});
@@ -127,7 +153,8 @@ inline std::string text_of(const point<3>& p) {
   const auto& t = c.trajectory;
   if (t.type == "line")
     return configured_trajectory::variant_type(
-        line_trajectory{.start = t.start, .direction = t.direction, .velocity = t.velocity, .samples = t.samples});
+        line_trajectory{.start = t.start, .direction = t.direction, .velocity = t.velocity, .samples = t.samples,
+                        .bump_sigma = t.bump_sigma, .bump = t.bump});
   if (t.type == "ellipse")
     return configured_trajectory::variant_type(ellipse_trajectory{.centre = t.centre, .semi_axis_u = t.semi_axes[0], .semi_axis_v = t.semi_axes[1],
                               .u = t.u, .v = t.v, .start_angle = t.start_angle, .angle_step = t.angle_step,
@@ -140,11 +167,11 @@ inline std::string text_of(const point<3>& p) {
 }
 
 /// The parameters of `mdp<configured_task<Norm, Controller>>` for a configuration and controller.
-template <class Norm, class Controller>
-[[nodiscard]] typename mdp<configured_task<Norm, Controller>>::parameters configured_parameters(
+template <class Norm, class Controller, class Task = configured_task<Norm, Controller>>
+[[nodiscard]] typename mdp<Task>::parameters configured_parameters(
     const task_config& c, const uniform_grid<3>& ws, Controller controller, const point<3>& up = {0.0, 1.0, 0.0},
     const point<3>& along = {1.0, 0.0, 0.0}) {
-  typename mdp<configured_task<Norm, Controller>>::parameters p{
+  typename mdp<Task>::parameters p{
       .workspace = ws,
       .trajectory = configured_trajectory_of(c),
       .noise = gaussian_neighbours{.mu = c.noise.mu, .sigma = c.noise.sigma, .neighbours = c.noise.neighbours,
@@ -169,13 +196,35 @@ template <class Norm, class Controller>
       detail::config_error(c, "/trajectory/direction", "the human arm's plane needs a horizontal line of motion",
                            "a direction with y = 0", detail::text_of(d));
   }
-  p.reward.weights = c.reward.weights;
-  p.reward.template term<0>().scale = c.reward.distance_scale > 0.0 ? c.reward.distance_scale : diagonal<Norm>(ws.region());
-  p.reward.template term<1>().cost = c.reward.unsafe;
-  p.reward.template term<2>().bonus = c.reward.goal;
+  const real scale = c.reward.distance_scale > 0.0 ? c.reward.distance_scale : diagonal<Norm>(ws.region());
+  if constexpr (requires { p.reward.weights; }) {
+    p.reward.weights = c.reward.weights;
+    p.reward.template term<0>().scale = scale;
+    p.reward.template term<1>().cost = c.reward.unsafe;
+    p.reward.template term<2>().bonus = c.reward.goal;
+  } else {
+    p.reward = {.scale = scale, .unsafe = c.reward.unsafe, .goal = c.reward.goal, .digits = c.reward.digits};
+  }
   if (!ws.contains(c.start_hand))
     detail::config_error(c, "/start/hand", "the hand's start lies outside the workspace", "a point inside /workspace",
                          detail::text_of(c.start_hand));
+  if (c.start_state && c.protocol != "authors")
+    detail::config_error(c, "/start/state", "a start state index belongs to the authors' numbering",
+                         "\"protocol\": \"authors\", or /start/hand", std::to_string(*c.start_state));
+  if (c.protocol == "authors") {
+    if (c.model != "mdp" || c.controller.type != "ideal" || c.workspace.grasp_states != "all")
+      detail::config_error(c, "/protocol", "the authors' protocol is an MDP on the grid with every grasp-on state",
+                           "\"model\": \"mdp\", controller \"ideal\", grasp_states \"all\"",
+                           c.model + ", " + c.controller.type + ", " + c.workspace.grasp_states);
+    if (c.start_state && *c.start_state >= 2 * ws.size() * c.trajectory.samples)
+      detail::config_error(c, "/start/state", "the start state index is past the last state",
+                           "an index below " + std::to_string(2 * ws.size() * c.trajectory.samples),
+                           std::to_string(*c.start_state));
+    if (c.check.initial_state >= 2 * ws.size() * c.trajectory.samples)
+      detail::config_error(c, "/check/initial_state", "the chain's initial state is past the last state",
+                           "an index below " + std::to_string(2 * ws.size() * c.trajectory.samples),
+                           std::to_string(c.check.initial_state));
+  }
   return p;
 }
 
@@ -232,6 +281,20 @@ decltype(auto) with_composed_task(const task_config& c, const uniform_grid<3>& w
   }
 }
 
+template <class F>
+decltype(auto) with_authors_task(const task_config& c, const uniform_grid<3>& ws, ideal_controller controller, F&& f) {
+  // The authors' distance is L2 (their "l2norm" scheme).
+  using task = authors_configured_task<l2>;
+  auto p = configured_parameters<l2, ideal_controller, task>(c, ws, std::move(controller));
+  try {
+    return std::forward<F>(f)(mdp<task>(std::move(p)));
+  } catch (const error& e) {
+    if (!e.where().file.empty() || c.source.empty()) throw;
+    throw error({.message = e.message(), .where = {.file = c.source}, .expected = e.expected(), .found = e.found(),
+                 .hint = e.hint()});
+  }
+}
+
 template <bool MdpOnly, class Controller, class F>
 decltype(auto) with_norm(const task_config& c, const uniform_grid<3>& ws, Controller controller, F&& f) {
   if (c.reward.norm == "l1") return with_composed_task<MdpOnly, l1>(c, ws, std::move(controller), std::forward<F>(f));
@@ -253,6 +316,7 @@ decltype(auto) with_configured(const task_config& c, F&& f) {
     return with_norm<MdpOnly>(r, ws, std::move(controller), std::forward<F>(f));
   }
   const uniform_grid<3> ws = configured_workspace(c);
+  if (c.protocol == "authors") return with_authors_task(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
   return with_norm<MdpOnly>(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
 }
 

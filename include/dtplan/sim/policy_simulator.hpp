@@ -20,6 +20,12 @@
 ///    forearm (geometry's `min_distance`) is ≤ 0, with a catch when the grasp flag is on and
 ///    the hand is within the catch distance of the ball's grasp point, and as a miss when the
 ///    trajectory is over (i + 1 = K − 1, the model's end states) or the step limit is reached.
+///    With `loop` the ball starts its trajectory again after the last sample (the authors'
+///    object controller) and only the step limit ends an episode without a catch.
+///
+/// The statistics are over all episodes: catch and collision rates, steps to catch over the
+/// caught ones, and the misses split into those censored by the end of the trajectory and those
+/// stopped by the step limit.
 ///
 /// Episodes are reproducible: episode e draws from a `std::mt19937_64` seeded with a hash of
 /// (seed, e), so any episode can be replayed alone and results do not depend on how many
@@ -74,7 +80,8 @@ struct task_simulation_options {
   std::uint64_t seed = 1;
   real sigma = 0.0;                 ///< m, standard deviation of the ball noise on each coordinate
   point<3> mu{0.0, 0.0, 0.0};       ///< m, mean of that noise: a shifted trajectory
-  std::size_t max_steps = 0;        ///< 0: to the end of the trajectory (K − 1 steps); a static ball: 50
+  std::size_t max_steps = 0;        ///< 0: to the end of the trajectory (K − 1 steps); a static ball or `loop`: 50 (10·K with loop)
+  bool loop = false;                ///< the ball starts its trajectory again after the last sample
   std::size_t traces = 0;           ///< record the steps of the first `traces` episodes
   real time_step = 1.0;             ///< s per control step (the paper's Δ), for the traces' time column
   progress_callback progress{};     ///< stage "simulate", iteration = episodes done, every 10%
@@ -100,6 +107,7 @@ struct trace_row {
 /// One episode.
 struct episode_result {
   episode_outcome outcome = episode_outcome::missed;
+  bool censored = false;            ///< missed because the trajectory ended (not the step limit)
   std::size_t steps = 0;            ///< control steps taken
   real min_human_distance = std::numeric_limits<real>::infinity();
 };
@@ -107,6 +115,7 @@ struct episode_result {
 /// The Monte-Carlo result. `status`: converged when every episode ran.
 struct task_simulation_result {
   std::size_t episodes = 0, catches = 0, collisions = 0, misses = 0;
+  std::size_t censored = 0;             ///< misses that ran out of trajectory (the rest hit the step limit)
   real catch_rate = 0.0, collision_rate = 0.0;
   interval catch_95{}, collision_95{};  ///< Wilson 95%
   step_statistics steps_to_catch{};     ///< over the caught episodes
@@ -142,14 +151,15 @@ template <class Task, class Agent, class Policy>
   const auto& grid = p.workspace;
   const std::size_t samples = p.trajectory.num_samples();
   const bool moving = samples > 1;
-  const std::size_t max_steps = o.max_steps ? o.max_steps : (moving ? samples - 1 : 50);
+  const std::size_t max_steps =
+      o.max_steps ? o.max_steps : (o.loop && moving ? 10 * samples : (moving ? samples - 1 : 50));
   std::mt19937_64 rng(detail::episode_seed(o.seed, episode));
   std::normal_distribution<real> normal(0.0, 1.0);
   std::vector<point<3>> nominal(samples);
   for (std::size_t k = 0; k < samples; ++k) nominal[k] = p.trajectory.position(k);
 
   const auto ball_at = [&](std::size_t i) {
-    point<3> b = nominal[std::min(i, samples - 1)];
+    point<3> b = nominal[o.loop ? i % samples : std::min(i, samples - 1)];
     for (std::size_t j = 0; j < 3; ++j) b[j] += o.mu[j] + (o.sigma > 0.0 ? o.sigma * normal(rng) : 0.0);
     return b;
   };
@@ -168,6 +178,7 @@ template <class Task, class Agent, class Policy>
   };
   const bool human = p.human.enabled();
   const auto forearm = [&](const point<3>& ball, std::size_t i) {
+    if (o.loop) i %= samples;
     const real progress = moving ? std::min<real>(1.0, static_cast<real>(i) / static_cast<real>(samples - 1)) : 0.0;
     const point<3> e = p.human.elbow(ball, progress);
     return cylinder{.a = vec3(ball[0], ball[1], ball[2]), .b = vec3(e[0], e[1], e[2]),
@@ -236,7 +247,10 @@ template <class Task, class Agent, class Policy>
       r.outcome = episode_outcome::caught;
       return r;
     }
-    if (moving && i + 2 >= samples) break;  // the ball has reached the end of its trajectory
+    if (!o.loop && moving && i + 2 >= samples) {  // the ball has reached the end of its trajectory
+      r.censored = true;
+      break;
+    }
   }
   r.outcome = episode_outcome::missed;
   return r;
@@ -267,7 +281,7 @@ template <class Task, class Agent, class Policy>
     switch (er.outcome) {
       case episode_outcome::caught: ++r.catches, steps.push_back(static_cast<real>(er.steps)); break;
       case episode_outcome::collided: ++r.collisions; break;
-      case episode_outcome::missed: ++r.misses; break;
+      case episode_outcome::missed: ++r.misses, r.censored += er.censored ? 1 : 0; break;
     }
     if (o.progress && ((e + 1) % report == 0 || e + 1 == o.episodes))
       o.progress({.stage = "simulate", .iteration = e + 1,

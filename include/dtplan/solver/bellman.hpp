@@ -170,6 +170,24 @@ template <Mdp M>
   return pi;
 }
 
+/// The policy greedy with respect to `values`, actions whose Q is within `tie_tolerance` of the
+/// best counted as equal and the lowest index among them kept: what a planner that compares
+/// values computed in another order (another tool, exact arithmetic) picks on symmetric ties.
+template <Mdp M>
+[[nodiscard]] deterministic_policy greedy_policy(const M& m, std::span<const real> values, real tie_tolerance) {
+  const bellman_operator<M> op(m, static_cast<real>(m.discount()));
+  deterministic_policy pi(m.num_states(), 0);
+  for (state_index s = 0; s < m.num_states(); ++s) {
+    const real best = op.backup(s, values.data()).value;
+    for (action_index a = 0; a < m.num_actions(); ++a)
+      if (op.q(s, a, values.data()) >= best - tie_tolerance) {
+        pi.set(s, a);
+        break;
+      }
+  }
+  return pi;
+}
+
 /// ‖LV − V‖∞, the Bellman residual of `values` under discount `discount`. O(nnz).
 template <Mdp M>
 [[nodiscard]] real bellman_residual(const M& m, std::span<const real> values, real discount) {
