@@ -17,9 +17,16 @@
 // bounds at b0 after every trial (time_s, trials, lower, upper) of the static-ball POMDP as
 // DIR/fig6_pomdp_static.bounds.csv, and of each --bounds-model file as DIR/STEM.bounds.csv, for
 // scripts/plot_pomdp_bounds.py. Not a Google Benchmark: one run, wall-clock seconds.
+//
+// First, the authors' protocol (configs authors_*.json, problems/authors_protocol.hpp) against
+// the paper number for number: states, actions, steps to catch as their simulator counted them,
+// the chain their model checker was given (PRISM's count of its (s, f) pairs, P(F f)) and its
+// Figure 7b rows; DIR/fig7a_authors.csv (k, log10_k, mu, sigma, p_unsafe) for k = 1..1000, drawn
+// beside dtplan's model by scripts/plot_fig7a.py.
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/materialise.hpp>
+#include <dtplan/problems/authors_protocol.hpp>
 #include <dtplan/problems/catch_task.hpp>
 #include <dtplan/sim.hpp>
 #include <dtplan/solver/sarsop.hpp>
@@ -74,6 +81,93 @@ const paper_row paper_rows[] = {
 // Figure 7b of the paper: DTMC states, transitions, PRISM model generation time (s).
 const double paper_dtmc_build_s[] = {2294.061, 2351.027, 2918.313};
 const double paper_unsafe_level[] = {0.36, 0.48, 0.51};  // Figure 7a's plateaus, read off the plot
+
+// The authors' protocol: the rows of the paper's Figure 6 in their configurations.
+struct authors_row {
+  const char* file;
+  const char* paper_steps;
+  double paper_unsafe;  // Figure 7a's plateau at the row's sigma (arm rows), NAN elsewhere
+};
+const authors_row authors_rows[] = {
+    {"authors_free_nonoise", "7", NAN}, {"authors_free_s1", "9", NAN}, {"authors_free_s2", "11", NAN},
+    {"authors_free_s3", "19", NAN},     {"authors_arm_s1", "8", 0.36}, {"authors_arm_s2", "11", 0.48},
+    {"authors_arm_s3", "fail", 0.51},
+};
+
+// The (mu, sigma) of Figure 7b, in samples.
+const std::pair<real, real> figure7b_noise[] = {{0.0, 0.01}, {0.0, 1.0}, {0.0, 2.0}, {0.0, 3.0},
+                                                {1.0, 1.0},  {-1.0, 1.0}, {2.0, 1.0}, {-2.0, 1.0}};
+
+// Runs the authors' rows; prints their table; fills the JSON and the curve file.
+nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
+  std::printf("The authors' protocol (their develop branch: a static ball in the MDP, state rewards in cm, their simulator "
+              "and the chain their model checker was given), against the paper\n");
+  std::printf("%-22s %7s %4s | %7s %5s | %6s %6s | %9s %9s | %8s %8s | %8s\n", "row", "states", "acts", "steps", "(p)",
+              "dtmc", "trans", "(p)", "", "P(F f)", "(p)", "plan");
+  nlohmann::json rows = nlohmann::json::array();
+  std::ofstream curve(out / "fig7a_authors.csv");
+  curve << "k,log10_k,mu,sigma,p_unsafe,row\n";
+  for (const authors_row& row : authors_rows) {
+    const fs::path file = dir / (std::string(row.file) + ".json");
+    if (!fs::exists(file)) throw error({.message = "the authors' configuration is missing", .where = {file.string()}});
+    const task_config c = read_task_config(file);
+    with_task(c, [&](const auto& task) {
+      if constexpr (is_authors_task<std::decay_t<decltype(task)>>) {
+        const sparse_mdp m = materialise(task);
+        const mdp_solution sol = plan_authors(m);
+        const authors_simulation_result sim = simulate_authors(
+            task, sol.policy,
+            {.start = static_cast<state_index>(c.start_state.value_or(task.initial_state())), .loop = c.simulator.loop});
+        const authors_chain_options o{.initial = static_cast<state_index>(c.check.initial_state), .mu = c.check.mu,
+                                      .sigma = c.check.sigma};
+        const authors_chain_result chain = authors_chain(task, sol.policy, o);
+        const real p = check(chain.chain, "P=? [ F \"unsafe\" ]").value;
+        const std::vector<real> by_k = authors_bounded_curve(chain, 1000);
+        for (std::size_t k = 1; k <= 1000; ++k)
+          curve << k << ',' << std::log10(static_cast<double>(k)) << ',' << o.mu << ',' << o.sigma << ',' << by_k[k - 1]
+                << ',' << row.file << '\n';
+        std::printf("%-22s %7zu %4zu | %7s %5s | %6zu %6zu | %9s %9s | %8.4f %8s | %7.3fs\n", row.file, m.num_states(),
+                    m.num_actions(), sim.reached ? std::to_string(sim.steps).c_str() : "fail", row.paper_steps,
+                    chain.states, chain.transitions, "140/501", "", p,
+                    std::isnan(row.paper_unsafe) ? "-" : std::to_string(row.paper_unsafe).substr(0, 4).c_str(), sol.time_s);
+        nlohmann::json chains = nlohmann::json::array();
+        for (const auto& [mu, sigma] : figure7b_noise) {
+          const auto t0 = std::chrono::steady_clock::now();
+          authors_chain_options q = o;
+          q.mu = mu;
+          q.sigma = sigma;
+          const authors_chain_result r = authors_chain(task, sol.policy, q);
+          const double build_s = since(t0);
+          chains.push_back({{"mu", mu}, {"sigma", sigma}, {"states", r.states}, {"transitions", r.transitions},
+                            {"build_time_s", build_s}, {"p_unsafe", check(r.chain, "P=? [ F \"unsafe\" ]").value}});
+        }
+        rows.push_back({{"row", row.file}, {"states", m.num_states()}, {"actions", m.num_actions()},
+                        {"steps_to_catch", sim.reached ? nlohmann::json(sim.steps) : nlohmann::json(nullptr)},
+                        {"paper_steps", row.paper_steps}, {"dtmc_states", chain.states},
+                        {"dtmc_transitions", chain.transitions}, {"p_unsafe", p},
+                        {"paper_p_unsafe", std::isnan(row.paper_unsafe) ? nlohmann::json(nullptr) : nlohmann::json(row.paper_unsafe)},
+                        {"check_sigma", o.sigma}, {"policy_time_s", sol.time_s}, {"figure7b", chains}});
+      }
+    });
+  }
+  std::printf("(paper: 140 states and 501 transitions at every sigma; P(F f) levelling off near 0.36, 0.48, 0.51)\n");
+  // Figure 7b on the authors' protocol: the arm_s1 policy checked at each (mu, sigma), as the paper's table.
+  std::printf("\nFigure 7b on the authors' protocol (the authors_arm_s1 policy)\n%5s %6s %8s %11s %12s %14s %9s\n", "mu",
+              "sigma", "states", "transitions", "P(F f)", "build (paper)", "build");
+  const double paper_build[] = {NAN, 2294.061, 2351.027, 2918.313, NAN, NAN, NAN, NAN};
+  for (const auto& r : rows)
+    if (r["row"].get<std::string>() == "authors_arm_s1") {
+      std::size_t i = 0;
+      for (const auto& e : r["figure7b"]) {
+        std::printf("%5g %6g %8zu %11zu %12.4f %13.3fs %8.5fs\n", e["mu"].get<double>(), e["sigma"].get<double>(),
+                    e["states"].get<std::size_t>(), e["transitions"].get<std::size_t>(), e["p_unsafe"].get<double>(),
+                    paper_build[i++], e["build_time_s"].get<double>());
+      }
+    }
+  std::printf("(paper: 140 states and 501 transitions; the paper's build time is PRISM's symbolic construction of the "
+              "generated module, dtplan's the explicit chain: not the same work)\n\n");
+  return rows;
+}
 
 struct arm_model {
   sparse_mdp m;
@@ -151,6 +245,7 @@ int main(int argc, char** argv) {
   }
   fs::create_directories(out);
   try {
+    const nlohmann::json authors = run_authors_protocol(dir, out);
     std::map<std::string, measured> results;
     std::vector<arm_model> arms;
     for (const paper_row& row : paper_rows) {
@@ -187,7 +282,8 @@ int main(int argc, char** argv) {
           task_simulation_options o;
           o.episodes = episodes;
           o.seed = 1;
-          o.sigma = c.noise.sigma * metres_per_sample(c);
+          o.sigma = c.simulator.noise_given ? c.simulator.sigma_m : c.noise.sigma * metres_per_sample(c);
+          o.loop = c.simulator.loop;
           r.sim_options = o;
           if (agent != "icub") {
             r.sim = simulate(task, grid_agent{}, s.policy, o);
@@ -242,6 +338,8 @@ int main(int argc, char** argv) {
       return nlohmann::json{
           {"catch_rate", sim.catch_rate},
           {"collision_rate", sim.collision_rate},
+          {"censored", sim.censored},
+          {"step_limited", sim.misses - sim.censored},
           {"steps_to_catch_mean", st.count ? nlohmann::json(st.mean) : nlohmann::json(nullptr)},
           {"steps_to_catch_median", st.count ? nlohmann::json(st.median) : nlohmann::json(nullptr)},
           {"steps_to_catch_mean_95",
@@ -363,7 +461,7 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
     nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
-                       {"figure7_cross", cross}, {"figure7b", j7b}, {"tradeoff", jt}};
+                       {"figure7_cross", cross}, {"figure7b", j7b}, {"tradeoff", jt}, {"authors", authors}};
     std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
     for (const fs::path& model : bounds_models) {
       const sparse_pomdp pm = read_pomdp(model);

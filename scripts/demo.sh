@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds the dtplan tool and runs the paper's experiment end to end:
+# first on the authors' protocol (examples/icub_catch/configs/authors_*.json: their static-ball
+# domain, their simulator and the chain their model checker was given, written as a PRISM module
+# NAME.authors.pm, checked by PRISM too when ../shared/anchors/prism and Java are present); then
 # for every configuration of the paper's Figure 6 (examples/icub_catch/configs/fig6_*.json),
 # `dtplan catch` generates the model, plans the policy, checks it for safety, repairs or
 # re-synthesises it when P(collision) > epsilon, and runs it in the continuous-space simulator
@@ -32,6 +35,21 @@ dtplan=$build/bin/dtplan
 tables=$build/benchmarks/paper_tables
 mkdir -p "$out"
 
+echo "== the authors' protocol on each of their configurations (dtplan catch)"
+prism=${DTPLAN_ANCHORS:-../shared/anchors}/prism/bin/prism
+for config in examples/icub_catch/configs/authors_*.json; do
+  name=$(basename "$config" .json)
+  echo "-- $name"
+  status=0
+  "$dtplan" catch "$config" --out "$out/$name" --model-files none || status=$?
+  if [ "$status" -gt 1 ]; then echo "   dtplan catch failed on $config (status $status); continuing" >&2; fi
+  if [ -x "$prism" ] && command -v java >/dev/null 2>&1 && [ -f "$out/$name/$name.authors.pm" ]; then
+    echo "   PRISM on $name.authors.pm:"
+    "$prism" "$out/$name/$name.authors.pm" -ex -pf 'P=? [ F "unsafe" ]' 2>&1 | grep -E "^(States|Transitions|Result)" |
+      sed 's/^/     /' | tee "$out/$name/$name.prism.txt" || true
+  fi
+done
+
 echo "== the pipeline on each Figure 6 configuration (dtplan catch, iCub agent)"
 for config in examples/icub_catch/configs/fig6_*.json; do
   name=$(basename "$config" .json)
@@ -59,6 +77,7 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
     fi
   done
   /usr/bin/python3 scripts/plot_safety.py "$out"
+  /usr/bin/python3 scripts/plot_fig7a.py "$out"
   /usr/bin/python3 scripts/plot_tradeoff.py "$out"
   /usr/bin/python3 scripts/plot_pomdp_bounds.py "$out/pomdp_bounds" "$out/fig6_pomdp_static.bounds.csv" \
     "$out/tiger.bounds.csv"
