@@ -24,7 +24,8 @@ foreach(group IN LISTS DTPLAN_TEST_GROUPS)
   if(_sources)
     add_executable(test_${group} ${_sources})
     target_link_libraries(test_${group} PRIVATE dtplan_test_main)
-    # One ctest test per test case; a skipped test case exits 77 (tests/test_main.cpp), shown as skipped.
+    # One ctest test per test case; a skipped test case exits 77 (tests/test_main.cpp), shown as skipped. A ';'
+    # in a test case name would split it into two ctest tests matching nothing (test_main.cpp fails those).
     doctest_discover_tests(test_${group} TEST_PREFIX "${group}: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
       PROPERTIES SKIP_RETURN_CODE 77)
   endif()

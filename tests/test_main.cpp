@@ -3,7 +3,8 @@
 // A test case that lacks what it needs (DTPLAN_SKIP_UNLESS in support.hpp) records itself here. When every
 // test case a run executed was skipped, the executable exits with test::skip_return_code, which
 // tests/CMakeLists.txt registers as ctest's SKIP_RETURN_CODE: ctest runs one test case per process, so a skipped
-// test case is shown as skipped, not passed. A run of several test cases prints how many were skipped.
+// test case is shown as skipped, not passed. A run of several test cases prints how many were skipped; a run
+// in which no test case ran at all fails.
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
@@ -67,7 +68,14 @@ void mark_skipped() { test_cases_skipped.insert(current_test_case); }
 int main(int argc, char** argv) {
   doctest::Context context(argc, argv);
   const int result = context.run();
-  if (result != 0 || context.shouldExit() || test_cases_skipped.empty()) return result;
+  if (result != 0 || context.shouldExit()) return result;
+  if (test_cases_run.empty()) {
+    // A filter that matches nothing must not pass: doctest_discover_tests splits a test case name at ';' into
+    // two ctest tests, each matching no test case.
+    std::fputs("[dtplan] no test case ran: the filters match none (no ';' in test case names)\n", stderr);
+    return 1;
+  }
+  if (test_cases_skipped.empty()) return result;
   std::fprintf(stderr, "[dtplan] %zu of %zu test cases skipped\n", test_cases_skipped.size(), test_cases_run.size());
   return test_cases_skipped.size() == test_cases_run.size() ? dtplan::test::skip_return_code : result;
 }

@@ -256,7 +256,7 @@ TEST_CASE("an .mdp file is an MDP") {
   CHECK_THROWS_WITH_AS((void)read_pomdp(path), doctest::Contains("is an MDP, not a POMDP"), error);
 }
 
-TEST_CASE("rows off by more than the tolerance are errors; within it they are renormalised with a warning") {
+TEST_CASE("rows off by more than the tolerance are errors, within it they are renormalised with a warning") {
   const std::string head = "discount: 0.9 states: 2 actions: 1 observations: 1 O: 0 uniform\n";
   CHECK(error_of(head + "T: 0 : 0 0.5 0.4\nT: 0 : 1 0 1") ==
         "f:2: T probabilities of action 0, state 0 do not sum to one: expected a sum of 1 within 1e-05, found sum 0.9; "

@@ -114,7 +114,7 @@ TEST_CASE("sawtooth interpolation on two states") {
   CHECK(u.value(mid) == doctest::Approx(5.0));
 }
 
-TEST_CASE("the initial bounds are sound at every iteration limit; a limit of zero is refused") {
+TEST_CASE("the initial bounds are sound at every iteration limit, a limit of zero is refused") {
   // Tiger's V*(b0) lies in SARSOP's bracket 19.3711 .. 19.3721 (γ = 0.95).
   const auto m = test::tiger(0.95);
   const belief b0 = initial_belief(m);

@@ -128,7 +128,7 @@ TEST_CASE("dtplan catch's safety stage: an unsafe policy repaired or re-synthesi
   });
 }
 
-TEST_CASE("the iCub agent (torso free) reaches the paper's workspace cells; with the torso blocked it cannot") {
+TEST_CASE("the iCub agent (torso free) reaches the paper's workspace cells, with the torso blocked it cannot") {
   const icub_agent agent = make_icub_agent(arm_side::left, 1.0);
   const icub_agent blocked(make_icub_arm({.side = arm_side::left, .version = 1.0}));
   // The paper's box (world frame): x in [-0.13, 0.13], y in [0.57, 0.61], z in [0.22, 0.48]: its

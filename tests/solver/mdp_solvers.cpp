@@ -92,7 +92,7 @@ TEST_CASE("topological value iteration: acyclic model solved exactly in one back
   CHECK(r.values[11 * 9 + 4] == doctest::Approx(1.0));
 }
 
-TEST_CASE("topological value iteration: self-loops solved in closed form; γ = 1 acyclic exact") {
+TEST_CASE("topological value iteration: self-loops solved in closed form, γ = 1 acyclic exact") {
   // s0 --(p stay / 1−p to s1)--> s1 absorbing with reward 0; R(s0) = 1: V(s0) = 1 / (1 − γp).
   sparse_mdp_builder b(2, 1);
   b.add_transition(0, 0, 0, 0.6).add_transition(0, 0, 1, 0.4).add_transition(1, 0, 1, 1.0);
@@ -135,7 +135,7 @@ TEST_CASE("VI, GS, topological and PI agree to 1e-9 on random models") {
   CHECK(max_abs_diff(tvi.values, pi.values) <= 1e-9);
 }
 
-TEST_CASE("policy iteration: exact evaluation of the optimal policy reproduces V*; γ = 1 delegates") {
+TEST_CASE("policy iteration: exact evaluation of the optimal policy reproduces V*, γ = 1 delegates") {
   const sparse_mdp m = test::random_sparse_mdp(200, 5, 3, 99, 0.9);
   const auto pi = solve(policy_iteration{.epsilon = 1e-9, .exact_evaluation = true}, m);
   REQUIRE(pi.status == solver_status::converged);

@@ -132,7 +132,7 @@ TEST_CASE("Figure 4: too much noise for any policy") {
   CHECK(r.reason.find("cannot be assured") != std::string::npos);
 }
 
-TEST_CASE("repair: forbid the critical subsystem's actions until safe; constrained synthesis does no worse") {
+TEST_CASE("repair: forbid the critical subsystem's actions until safe, constrained synthesis does no worse") {
   // σ = 1 and no penalty in the reward: the plan aims at 0 (reward 10) in both stages. Each round the
   // counterexample's paths end with one stage's action, which is forbidden. Stage 0 goes to −1 at once
   // (8 + 10(1 − p₋₁) beats 9 + 10(1 − p₊₁)); stage 1 goes 0 → +1 → −1. Reward then 8 + 8(1 − p₋₁).

@@ -60,7 +60,7 @@ void same_tables(const A& a, const B& b) {
 
 }  // namespace
 
-TEST_CASE("Figure 6 configuration files: 10,584 states and 16 actions; the static POMDP 404 and 404") {
+TEST_CASE("Figure 6 configuration files: 10,584 states and 16 actions, the static POMDP 404 and 404") {
   for (const char* name : {"fig6_free_nonoise", "fig6_free_s1", "fig6_free_s2", "fig6_free_s3", "fig6_arm_s1",
                            "fig6_arm_s2", "fig6_arm_s3"}) {
     CAPTURE(name);
