@@ -10,12 +10,17 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 using namespace dtplan;
+namespace fs = std::filesystem;
 
 namespace {
 struct expected_answer {
@@ -289,4 +294,57 @@ TEST_CASE("PRISM and DRN files: malformed input is an error with file, line and 
     CAPTURE(b.text);
     CHECK_THROWS_WITH_AS((void)parse_drn(b.text, "s.drn"), doctest::Contains(b.fragment), error);
   }
+}
+
+TEST_CASE("PRISM language: no name PRISM reads as a keyword, and PRISM itself accepts what is written") {
+  // PRISM's parser rejects a keyword between quotes (`rewards "rewards"`: Syntax error ("rewards", ...)).
+  sparse_dtmc_builder b(3);
+  b.add_transition(0, 1, 0.25).add_transition(0, 2, 0.75).add_transition(1, 1, 1.0).add_transition(2, 2, 1.0);
+  b.add_label("unsafe", 1).add_label("module", 2).add_label("9 lives", 2);
+  b.set_initial_distribution(sparse_distribution::point(0));
+  const sparse_dtmc d = std::move(b).build();
+  const std::vector<real> srew = {1.0, 0.0, 0.0};
+  const std::string pm = text_of([&](std::ostream& o) { write_prism_pm(o, d, "dtmc", srew, "rewards"); });
+  CHECK(pm.find("module dtmc_\n") != std::string::npos);
+  CHECK(pm.find("label \"unsafe\" = s=1;\n") != std::string::npos);
+  CHECK(pm.find("label \"module_\" = s=2;\n") != std::string::npos);
+  CHECK(pm.find("label \"_9_lives\" = s=2;\n") != std::string::npos);
+  CHECK(pm.find("rewards \"rewards_\"\n") != std::string::npos);
+  const std::string plain = text_of([&](std::ostream& o) { write_prism_pm(o, d, "dtplan_chain", srew); });
+  CHECK(plain.find("rewards \"reward\"\n") != std::string::npos);
+  // every quoted name and the module name: an identifier and no keyword
+  const std::regex quoted(R"((label|rewards) "([^"]*)\")");
+  for (const std::string& text : {pm, plain})
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), quoted); it != std::sregex_iterator(); ++it) {
+      const std::string name = (*it)[2].str();
+      CAPTURE(name);
+      CHECK(std::regex_match(name, std::regex("[A-Za-z_][A-Za-z0-9_]*")));
+      CHECK_FALSE(detail::prism_text::is_keyword(name));
+    }
+
+  // PRISM's own parser, when it is at hand (../shared/anchors/prism and a Java runtime).
+  const fs::path prism = test::data_dir() / ".." / ".." / ".." / "shared" / "anchors" / "prism" / "bin" / "prism";
+  DTPLAN_SKIP_UNLESS_BUILT(fs::exists(prism) && std::system("java -version >/dev/null 2>&1") == 0,
+                           "PRISM (../shared/anchors/prism) or a Java runtime is absent");
+  const fs::path file = fs::temp_directory_path() / "dtplan_keywords.pm";
+  std::ofstream(file) << pm;
+  const auto prism_says = [&](const std::string& property) {
+    const std::string command = "'" + prism.string() + "' '" + file.string() + "' -ex -pf '" + property + "' 2>&1";
+    std::string output;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    char buffer[4096];
+    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, got);
+    ::pclose(pipe);
+    return output;
+  };
+  const std::string reach = prism_says("P=? [ F \"unsafe\" ]");
+  CAPTURE(reach);
+  CHECK(reach.find("Error") == std::string::npos);
+  CHECK(reach.find("Result: 0.25") != std::string::npos);  // P(F unsafe) = 1/4
+  const std::string reward = prism_says("R{\"rewards_\"}=? [ C<=3 ]");
+  CAPTURE(reward);
+  CHECK(reward.find("Error") == std::string::npos);
+  CHECK(reward.find("Result: 1.0") != std::string::npos);  // one step in state 0 earns 1
+  fs::remove(file);
 }

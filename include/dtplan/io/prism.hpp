@@ -24,6 +24,7 @@
 #include <dtplan/model/sparse_dtmc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -572,6 +573,28 @@ concept listed_labels = requires(const D& d) {
   { std::get<0>(*std::begin(d.labels())) } -> std::convertible_to<std::string_view>;
   { std::get<1>(*std::begin(d.labels())) } -> std::convertible_to<const state_set&>;
 };
+/// PRISM's reserved words (its manual's list); PRISM's lexer reads them as keywords even between
+/// the quotes of a label or reward-structure name, so a written name must be none of them.
+inline constexpr std::string_view keywords[] = {
+    "A", "bool", "clock", "const", "ctmc", "C", "double", "dtmc", "E", "endinit", "endinvariant", "endmodule",
+    "endobservables", "endrewards", "endsystem", "false", "formula", "filter", "func", "F", "global", "G", "init",
+    "invariant", "I", "int", "label", "max", "mdp", "min", "module", "X", "nondeterministic", "observable",
+    "observables", "of", "Pmax", "Pmin", "P", "pomdp", "popta", "probabilistic", "prob", "pta", "rate", "rewards",
+    "Rmax", "Rmin", "R", "S", "stochastic", "system", "true", "U", "W"};
+[[nodiscard]] inline bool is_keyword(std::string_view name) {
+  for (std::string_view k : keywords)
+    if (k == name) return true;
+  return false;
+}
+/// `name` as a PRISM identifier ([A-Za-z_][A-Za-z0-9_]*, not a keyword): other characters become
+/// '_', a leading digit gets a '_' before it, a keyword a '_' after it; a valid name is unchanged.
+[[nodiscard]] inline std::string identifier(std::string_view name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '_') ? c : '_';
+  if (out.empty() || std::isdigit(static_cast<unsigned char>(out.front()))) out.insert(out.begin(), '_');
+  if (is_keyword(out)) out += '_';
+  return out;
+}
 inline void write_number(std::ostream& out, real x) {
   char buffer[32];
   const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);  // shortest round-trip form
@@ -670,13 +693,16 @@ inline void write_prism_sta(std::ostream& out, std::span<const std::string> vari
 /// The PRISM language: `dtmc`, one module with a variable `s` over the states and one
 /// command per state (`[] s=i -> p1:(s'=j1) + ...;`), the labels as `s=i|...` formulas,
 /// the initial state (or `init ... endinit` for a distribution over several), and the
-/// state rewards of the chain as `rewards "name" ... endrewards`.
+/// state rewards of the chain as `rewards "name" ... endrewards`. The module, label and reward
+/// names are written as PRISM identifiers that are not keywords (`identifier`: "rewards" becomes
+/// "rewards_"), since PRISM's parser rejects a keyword even between quotes.
 /// \param state_rewards optional; \param rewards_name the structure's name
 template <Dtmc D>
 void write_prism_pm(std::ostream& out, const D& d, std::string_view module_name = "dtplan_chain",
-                    std::span<const real> state_rewards = {}, std::string_view rewards_name = "rewards") {
+                    std::span<const real> state_rewards = {}, std::string_view rewards_name = "reward") {
   const std::size_t n = d.num_states();
-  out << "// Written by dtplan: a DTMC as explicit transitions.\ndtmc\n\nmodule " << module_name << "\n";
+  out << "// Written by dtplan: a DTMC as explicit transitions.\ndtmc\n\nmodule "
+      << detail::prism_text::identifier(module_name) << "\n";
   std::vector<state_index> initial;
   for (auto [s, p] : d.initial_distribution())
     if (p > 0.0) initial.push_back(s);
@@ -706,7 +732,7 @@ void write_prism_pm(std::ostream& out, const D& d, std::string_view module_name 
       const std::string_view name = std::get<0>(entry);
       if (name == "init" || name == "deadlock") continue;  // PRISM defines these itself
       const state_set& set = std::get<1>(entry);
-      out << "label \"" << name << "\" = ";
+      out << "label \"" << detail::prism_text::identifier(name) << "\" = ";
       if (set.none()) out << "false";
       bool first = true;
       set.for_each([&](std::size_t s) {
@@ -717,7 +743,7 @@ void write_prism_pm(std::ostream& out, const D& d, std::string_view module_name 
     }
   }
   if (!state_rewards.empty()) {
-    out << "\nrewards \"" << rewards_name << "\"\n";
+    out << "\nrewards \"" << detail::prism_text::identifier(rewards_name) << "\"\n";
     for (std::size_t s = 0; s < state_rewards.size(); ++s)
       if (state_rewards[s] != 0.0) {
         out << "  s=" << s << " : ";
