@@ -70,7 +70,7 @@ load() { cut -d' ' -f1-3 /proc/loadavg; }
   echo "host: $(uname -n) $(uname -srm)"
   echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) cores"
   echo "memory: $(awk '/MemTotal/ {printf "%.1f GiB", $2 / 1048576}' /proc/meminfo)"
-  echo "git: $(git -C "$repo" rev-parse --short HEAD) $(git -C "$repo" status --porcelain -- include examples | wc -l) modified files under include/ examples/"
+  echo "git: $(git -C "$repo" rev-parse --short HEAD); modified in the working tree under include/ examples/: $(git -C "$repo" status --porcelain -- include examples | awk '{print $2}' | tr "\n" " ")"
   echo "dtplan: $DTPLAN ($("$DTPLAN" --version 2>&1 | head -1))"
   echo "reps: $REPS  epsilon: $EPSILON  precision: $PRECISION"
   echo "sections: ${sections[*]}"
@@ -301,7 +301,7 @@ section_parse() {
     run parse $case dtplan "$rep" "$DTPLAN" info "$file"
   done
   say "-- $case ($(du -m "$file" | cut -f1) MB)"
-  say "   SARSOP loading time (its own, CPU): $(med parse $case sarsop load_s) s"
+  say "   SARSOP loading time (its own, CPU): $(med parse $case sarsop load_s) s; whole process (with a 1 s solve): $(med parse $case sarsop cpu_s) s CPU / $(med parse $case sarsop wall_s) s wall"
   say "   dtplan info, whole process: $(med parse $case dtplan cpu_s) s CPU / $(med parse $case dtplan wall_s) s wall, peak RSS $(med parse $case dtplan maxrss_kb) KB"
   say "   ratio SARSOP loading / dtplan info (CPU): $(ratio "$(med parse $case sarsop load_s)" "$(med parse $case dtplan cpu_s)")x"
 }
