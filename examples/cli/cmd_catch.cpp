@@ -357,10 +357,13 @@ int run(const catch_request& req) {
                 report["states"].get<std::size_t>(), report["actions"].get<std::size_t>(),
                 report["observations"].get<std::size_t>(), num("domain_time_s"), num("policy_time_s"));
     if (report["p_collision"].is_number())
-      std::printf("P(collision) = %.6g (DTMC %g states, %g transitions, %.3f s); simulated: catch %.4f, collision %.4f, "
+      std::printf("P(collision) = %.6g (DTMC %g states, %g transitions, %.3f s); simulated: catch %.4f, collision %s, "
                   "steps to catch mean %.3f, median %.1f\n",
                   num("p_collision"), num("dtmc_states"), num("dtmc_transitions"), num("check_time_s"),
-                  num("catch_rate"), num("collision_rate"), num("steps_to_catch_mean"), num("steps_to_catch_median"));
+                  num("catch_rate"),
+                  report["collision_rate"].is_number() ? std::to_string(num("collision_rate")).c_str()
+                                                       : "not tested (the authors' simulator)",
+                  num("steps_to_catch_mean"), num("steps_to_catch_median"));
     std::printf("artefacts in %s\n", req.out.c_str());
   }
   return status;
