@@ -348,17 +348,24 @@ int main(int argc, char** argv) {
     };
     for (const paper_row& row : paper_rows) {
       const measured& r = results[row.file];
-      std::printf("%-48s %7zu %4zu | %7.2fs %7.4fs %6.0fx | %8.2fs %8.4fs %7.0fx | %5s | %s | %s\n", row.label,
-                  r.states, r.actions, row.domain_s, r.domain_s, row.domain_s / r.domain_s, row.policy_s, r.policy_s,
-                  row.policy_s / r.policy_s, row.steps, cells(r.simulated_icub, r.sim_icub).c_str(),
-                  cells(r.simulated, r.sim).c_str());
+      // The static-ball POMDP is a reconstruction (a box chosen to give 404 states, deterministic rows), not
+      // the paper's model: no ratio against its times (benchmarks/compare_peers.sh runs SARSOP on this file).
+      const bool same_model = r.observations == 0;
+      char domain_ratio[16] = "-", policy_ratio[16] = "-";
+      if (same_model) {
+        std::snprintf(domain_ratio, sizeof domain_ratio, "%.0fx", row.domain_s / r.domain_s);
+        std::snprintf(policy_ratio, sizeof policy_ratio, "%.0fx", row.policy_s / r.policy_s);
+      }
+      std::printf("%-48s %7zu %4zu | %7.2fs %7.4fs %7s | %8.2fs %8.4fs %8s | %5s | %s | %s\n", row.label,
+                  r.states, r.actions, row.domain_s, r.domain_s, domain_ratio, row.policy_s, r.policy_s,
+                  policy_ratio, row.steps, cells(r.simulated_icub, r.sim_icub).c_str(), cells(r.simulated, r.sim).c_str());
       nlohmann::json e{{"row", row.file},          {"label", row.label},
                        {"states", r.states},       {"actions", r.actions},
                        {"observations", r.observations},
                        {"paper_domain_time_s", row.domain_s}, {"domain_time_s", r.domain_s},
-                       {"domain_speedup", row.domain_s / r.domain_s},
+                       {"domain_speedup", same_model ? nlohmann::json(row.domain_s / r.domain_s) : nlohmann::json(nullptr)},
                        {"paper_policy_time_s", row.policy_s}, {"policy_time_s", r.policy_s},
-                       {"policy_speedup", row.policy_s / r.policy_s},
+                       {"policy_speedup", same_model ? nlohmann::json(row.policy_s / r.policy_s) : nlohmann::json(nullptr)},
                        {"solver_status", r.solver_status},
                        {"paper_steps", row.steps}};
       if (r.simulated || r.simulated_icub) e["sigma_m"] = r.sim_options.sigma;

@@ -196,8 +196,8 @@ void paper_sized_dtmc(benchmark::State& state) {
   state.counters["transitions"] = static_cast<double>(transitions);
   state.counters["value"] = value;
   state.counters["error_bound"] = bound;
-  state.counters["paper_s"] = 2294.0;
-  state.counters["speedup"] = 2294.0 / (total / static_cast<double>(state.iterations()));
+  state.counters["time_s"] = total / static_cast<double>(state.iterations());
+  // No ratio to the paper's 2,294 s: that is PRISM's symbolic build of the authors' module, not this work.
 }
 
 const bool registered = [] {
