@@ -94,10 +94,6 @@ const authors_row authors_rows[] = {
     {"authors_arm_s3", "fail", 0.51},
 };
 
-// The (mu, sigma) of Figure 7b, in samples.
-const std::pair<real, real> figure7b_noise[] = {{0.0, 0.01}, {0.0, 1.0}, {0.0, 2.0}, {0.0, 3.0},
-                                                {1.0, 1.0},  {-1.0, 1.0}, {2.0, 1.0}, {-2.0, 1.0}};
-
 // Runs the authors' rows; prints their table; fills the JSON and the curve file.
 nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
   std::printf("The authors' protocol (their develop branch: a static ball in the MDP, state rewards in cm, their simulator "
@@ -131,16 +127,9 @@ nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
                     chain.states, chain.transitions, "140/501", "", p,
                     std::isnan(row.paper_unsafe) ? "-" : std::to_string(row.paper_unsafe).substr(0, 4).c_str(), sol.time_s);
         nlohmann::json chains = nlohmann::json::array();
-        for (const auto& [mu, sigma] : figure7b_noise) {
-          const auto t0 = std::chrono::steady_clock::now();
-          authors_chain_options q = o;
-          q.mu = mu;
-          q.sigma = sigma;
-          const authors_chain_result r = authors_chain(task, sol.policy, q);
-          const double build_s = since(t0);
-          chains.push_back({{"mu", mu}, {"sigma", sigma}, {"states", r.states}, {"transitions", r.transitions},
-                            {"build_time_s", build_s}, {"p_unsafe", check(r.chain, "P=? [ F \"unsafe\" ]").value}});
-        }
+        for (const authors_chain_row& r : authors_figure7b(task, sol.policy, o))
+          chains.push_back({{"mu", r.mu}, {"sigma", r.sigma}, {"states", r.states}, {"transitions", r.transitions},
+                            {"build_time_s", r.build_time_s}, {"p_unsafe", r.p_unsafe}});
         rows.push_back({{"row", row.file}, {"states", m.num_states()}, {"actions", m.num_actions()},
                         {"steps_to_catch", sim.reached ? nlohmann::json(sim.steps) : nlohmann::json(nullptr)},
                         {"paper_steps", row.paper_steps}, {"dtmc_states", chain.states},

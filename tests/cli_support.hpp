@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
@@ -29,6 +30,29 @@ inline run_result run(const std::string& arguments) {
   const int status = ::pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs `command` through the shell; its standard output and error together.
+inline std::string shell_output(const std::string& command) {
+  std::string out;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, got);
+  ::pclose(pipe);
+  return out;
+}
+
+/// The peers built beside the project (../shared/anchors from the source tree), or DTPLAN_ANCHORS.
+inline std::filesystem::path anchors_dir() {
+  if (const char* e = std::getenv("DTPLAN_ANCHORS"); e && *e) return e;
+  return std::filesystem::path(DTPLAN_TEST_DATA) / ".." / ".." / ".." / "shared" / "anchors";
+}
+
+/// PRISM among the peers, when it and a Java runtime to run it are present.
+inline bool prism_available() {
+  return std::filesystem::exists(anchors_dir() / "prism" / "bin" / "prism") &&
+         std::system("java -version >/dev/null 2>&1") == 0;
 }
 
 /// A path quoted for the shell.

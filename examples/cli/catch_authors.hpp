@@ -27,17 +27,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace dtplan::cli {
-
-/// The (mu, sigma) pairs of the paper's Figure 7b, in samples.
-inline const std::vector<std::pair<real, real>>& figure7_noise() {
-  static const std::vector<std::pair<real, real>> rows{{0.0, 0.01}, {0.0, 1.0}, {0.0, 2.0}, {0.0, 3.0},
-                                                       {1.0, 1.0},  {-1.0, 1.0}, {2.0, 1.0}, {-2.0, 1.0}};
-  return rows;
-}
 
 template <class Task>
 int run_authors(const task_config& config, const Task& task, const sparse_mdp& m, const std::filesystem::path& base,
@@ -104,16 +96,9 @@ int run_authors(const task_config& config, const Task& task, const sparse_mdp& m
     write_authors_module(pm, task, sol.policy, chain_options);
   }
   nlohmann::json rows = nlohmann::json::array();
-  for (const auto& [mu, sigma] : figure7_noise()) {
-    const auto t = std::chrono::steady_clock::now();
-    authors_chain_options o = chain_options;
-    o.mu = mu;
-    o.sigma = sigma;
-    const authors_chain_result r = authors_chain(task, sol.policy, o);
-    const double s = seconds_since(t);
-    rows.push_back({{"mu", mu}, {"sigma", sigma}, {"states", r.states}, {"transitions", r.transitions},
-                    {"p_collision", check(r.chain, "P=? [ F \"unsafe\" ]").value}, {"build_time_s", s}});
-  }
+  for (const authors_chain_row& r : authors_figure7b(task, sol.policy, chain_options))
+    rows.push_back({{"mu", r.mu}, {"sigma", r.sigma}, {"states", r.states}, {"transitions", r.transitions},
+                    {"p_collision", r.p_unsafe}, {"build_time_s", r.build_time_s}});
   report["authors_chains"] = rows;
   report["epsilon"] = epsilon;
   report["safe"] = unsafe.value + unsafe.error_bound <= epsilon;

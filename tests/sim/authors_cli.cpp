@@ -7,7 +7,6 @@
 
 #include <doctest/doctest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -19,23 +18,6 @@ using dtplan::test::quoted;
 namespace {
 
 fs::path config_dir() { return dtplan::test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs"; }
-
-/// The peers built beside the project (../shared/anchors), or DTPLAN_ANCHORS.
-fs::path anchors() {
-  if (const char* e = std::getenv("DTPLAN_ANCHORS"); e && *e) return e;
-  return dtplan::test::data_dir() / ".." / ".." / ".." / "shared" / "anchors";
-}
-
-std::string capture(const std::string& command) {
-  std::string out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, got);
-  ::pclose(pipe);
-  return out;
-}
 
 }  // namespace
 
@@ -70,10 +52,10 @@ TEST_CASE("dtplan catch on the authors' protocol: its keys, its module, and PRIS
   REQUIRE(fs::exists(module));
 
   // PRISM's own parser and explicit engine on the module: the same counts and P(F f) within PRISM's error.
-  const fs::path prism = anchors() / "prism" / "bin" / "prism";
-  const bool java = std::system("java -version >/dev/null 2>&1") == 0;
-  DTPLAN_SKIP_UNLESS_BUILT(fs::exists(prism) && java, "PRISM (../shared/anchors/prism) or a Java runtime is absent");
-  const std::string text = capture(quoted(prism) + " " + quoted(module) + " -ex -pf 'P=? [ F \"unsafe\" ]'");
+  DTPLAN_SKIP_UNLESS_BUILT(dtplan::test::prism_available(), "PRISM (../shared/anchors/prism) or a Java runtime is absent");
+  const fs::path prism = dtplan::test::anchors_dir() / "prism" / "bin" / "prism";
+  const std::string text =
+      dtplan::test::shell_output(quoted(prism) + " " + quoted(module) + " -ex -pf 'P=? [ F \"unsafe\" ]'");
   std::smatch m;
   REQUIRE_MESSAGE(std::regex_search(text, m, std::regex(R"(States:\s+(\d+) \(1 initial\))")), text);
   CHECK(std::stoul(m[1].str()) == j["dtmc_states"].get<std::size_t>());

@@ -5,13 +5,12 @@
 #include <dtplan/io/prism.hpp>
 #include <dtplan/verify.hpp>
 
+#include "../cli_support.hpp"
 #include "../support.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <filesystem>
@@ -323,20 +322,12 @@ TEST_CASE("PRISM language: no name PRISM reads as a keyword, and PRISM itself ac
     }
 
   // PRISM's own parser, when it is at hand (../shared/anchors/prism and a Java runtime).
-  const fs::path prism = test::data_dir() / ".." / ".." / ".." / "shared" / "anchors" / "prism" / "bin" / "prism";
-  DTPLAN_SKIP_UNLESS_BUILT(fs::exists(prism) && std::system("java -version >/dev/null 2>&1") == 0,
-                           "PRISM (../shared/anchors/prism) or a Java runtime is absent");
+  DTPLAN_SKIP_UNLESS_BUILT(test::prism_available(), "PRISM (../shared/anchors/prism) or a Java runtime is absent");
+  const fs::path prism = test::anchors_dir() / "prism" / "bin" / "prism";
   const fs::path file = fs::temp_directory_path() / "dtplan_keywords.pm";
   std::ofstream(file) << pm;
   const auto prism_says = [&](const std::string& property) {
-    const std::string command = "'" + prism.string() + "' '" + file.string() + "' -ex -pf '" + property + "' 2>&1";
-    std::string output;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    char buffer[4096];
-    for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) output.append(buffer, got);
-    ::pclose(pipe);
-    return output;
+    return test::shell_output(test::quoted(prism) + " " + test::quoted(file) + " -ex -pf '" + property + "'");
   };
   const std::string reach = prism_says("P=? [ F \"unsafe\" ]");
   CAPTURE(reach);

@@ -329,35 +329,33 @@ class mdp {
     const std::size_t m = move_of(a);
     const bool grasp = grasp_of(a);
     if constexpr (static_motion) {  // the hand moves, the grasp flag is set, the object stays
-      const auto add_cell = [&](std::size_t cell, real pc) {
+      for_each_hand_outcome(q.cell, m, [&](std::size_t cell, real pc) {
         if (cell == q.cell) f(successor(q.cell, q.grasp, q.sample), pc, q);
         else f(successor(cell, grasp, q.sample), pc, parts{cell, grasp, q.sample});
-      };
-      const std::size_t row = q.cell * p_.moves.size() + m;
-      if constexpr (detail::deterministic_grid_controller<controller_type>) {
-        add_cell(next_cell_[row], 1.0);
-      } else {
-        for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i)
-          add_cell(outcome_cells_[i], outcome_probabilities_[i]);
-      }
+      });
       return;
     }
     if (grasp && !q.grasp && catchable(q.cell, q.sample)) {  // inelastic contact: grasp at this step
       f(*index_of(q.cell, true, q.sample), 1.0, parts{q.cell, true, q.sample});
       return;
     }
-    const auto add_cell = [&](std::size_t cell, real pc) {
+    for_each_hand_outcome(q.cell, m, [&](std::size_t cell, real pc) {
       for (const auto& [k, pk] : next_samples_[q.sample]) {
         const bool g = grasp && (p_.grasp == grasp_states::all || catchable(cell, k));
         f(successor(cell, g, k), pc * pk, parts{cell, g, k});
       }
-    };
-    const std::size_t row = q.cell * p_.moves.size() + m;
+    });
+  }
+
+  /// Calls f(cell′, probability) for the controller's outcomes of move m from `cell` (tabulated).
+  template <class F>
+  void for_each_hand_outcome(std::size_t cell, std::size_t m, F&& f) const {
+    const std::size_t row = cell * p_.moves.size() + m;
     if constexpr (detail::deterministic_grid_controller<controller_type>) {
-      add_cell(next_cell_[row], 1.0);
+      f(static_cast<std::size_t>(next_cell_[row]), 1.0);
     } else {
       for (std::size_t i = outcome_offsets_[row]; i < outcome_offsets_[row + 1]; ++i)
-        add_cell(outcome_cells_[i], outcome_probabilities_[i]);
+        f(static_cast<std::size_t>(outcome_cells_[i]), outcome_probabilities_[i]);
     }
   }
 

@@ -31,9 +31,11 @@
 #include <dtplan/policy/tabular_policy.hpp>
 #include <dtplan/solver/bellman.hpp>
 #include <dtplan/solver/value_iteration.hpp>
+#include <dtplan/verify/check.hpp>
 
 #include <array>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -215,6 +217,36 @@ template <class Task, class Policy>
     out.push_back(x[0]);
   }
   return out;
+}
+
+/// The (μ, σ) of the paper's Figure 7b, in samples: the chains its authors checked one policy under.
+inline constexpr std::array<std::pair<real, real>, 8> figure7b_noise{
+    {{0.0, 0.01}, {0.0, 1.0}, {0.0, 2.0}, {0.0, 3.0}, {1.0, 1.0}, {-1.0, 1.0}, {2.0, 1.0}, {-2.0, 1.0}}};
+
+/// One row of Figure 7b: the chain at (μ, σ), its size, P(F "unsafe") and the time to build it.
+struct authors_chain_row {
+  real mu = 0.0, sigma = 0.0;
+  std::size_t states = 0, transitions = 0;
+  real p_unsafe = 0.0;
+  double build_time_s = 0.0;
+};
+
+/// The authors' chain of `policy` at every (μ, σ) of Figure 7b, from `base`'s initial state.
+template <class Task, class Policy>
+  requires detail::authors_protocol_task<Task>
+[[nodiscard]] std::vector<authors_chain_row> authors_figure7b(const Task& task, const Policy& policy,
+                                                              const authors_chain_options& base = {}) {
+  std::vector<authors_chain_row> rows;
+  for (const auto& [mu, sigma] : figure7b_noise) {
+    authors_chain_options o = base;
+    o.mu = mu;
+    o.sigma = sigma;
+    const auto start = std::chrono::steady_clock::now();
+    const authors_chain_result r = authors_chain(task, policy, o);
+    const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rows.push_back({mu, sigma, r.states, r.transitions, check(r.chain, "P=? [ F \"unsafe\" ]").value, build_s});
+  }
+  return rows;
 }
 
 /// Writes the authors' module: `dtmc`, one module with `s : [0..N+1] init i` and

@@ -3,7 +3,7 @@
 /// `state_reward<Norm>`: a reward earned for being in a state, the scheme of the authors' domain
 /// files (their `computeReward`).
 
-#include <dtplan/space/box.hpp>
+#include <dtplan/fwd.hpp>
 
 #include <cstdio>
 #include <cstdlib>
