@@ -27,6 +27,9 @@ class uniform_grid {
   using point_type = point<N>;
   using cell_type = std::array<std::size_t, N>;
 
+  /// The most cells a grid indexes (2^40): beyond it no model over it fits in memory.
+  static constexpr std::size_t max_cells = std::size_t{1} << 40;
+
   uniform_grid() = default;
 
   /// Throws when the box is invalid, a step is not positive, or an extent is not a whole number of steps.
@@ -44,7 +47,18 @@ class uniform_grid {
                      .expected = "(upper - lower) / step an integer",
                      .found = std::to_string(steps),
                      .hint = "adjust the bounds or the step so that the grid ends on the upper bound"});
+      if (!(whole < max_cells))
+        throw error({.message = "grid on axis " + std::to_string(k) + " has too many cells",
+                     .expected = "at most " + std::to_string(max_cells) + " cells per axis",
+                     .found = std::to_string(steps + 1.0), .hint = "use a coarser step"});
       counts[k] = static_cast<std::size_t>(whole) + 1;
+    }
+    std::size_t total = 1;  // checked before anything indexes the product
+    for (std::size_t k = 0; k < N; ++k) {
+      if (counts[k] > max_cells / total)
+        throw error({.message = "the grid has too many cells", .expected = "at most " + std::to_string(max_cells) + " cells",
+                     .found = "more (the product of the axes' counts)", .hint = "use coarser steps"});
+      total *= counts[k];
     }
     radix_ = mixed_radix<N>(counts);
   }

@@ -23,6 +23,7 @@
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -43,12 +44,20 @@ struct appl_policy_options {
   std::uint32_t num_observed_values = 0;  ///< MOMDP: numObsValue; 0: the largest observed value + 1
 };
 
+/// How `parse_appl_policy` reads.
+struct appl_policy_read_options {
+  /// vectorLength × numVectors above this is refused before any vector is allocated (2^28 values
+  /// are 2 GB): a sparse vector is stored dense, so its declared length, not its text, costs memory.
+  std::size_t max_entries = std::size_t{1} << 28;
+};
+
 namespace io_detail {
 
 class appl_policy_reader {
  public:
   using ptree = boost::property_tree::ptree;
-  explicit appl_policy_reader(std::string file) : file_(std::move(file)) {}
+  explicit appl_policy_reader(std::string file, appl_policy_read_options options = {})
+      : file_(std::move(file)), options_(options) {}
 
   alpha_vector_policy read(std::string_view text) {
     ptree doc;
@@ -65,10 +74,20 @@ class appl_policy_reader {
     const std::size_t length = count(*set, "vectorLength", "<AlphaVector>", 1);
     const std::size_t num_obs_values = count(*set, "numObsValue", "<AlphaVector>", 1);
     const std::size_t declared = count(*set, "numVectors", "<AlphaVector>", 0);
+    if (length > options_.max_entries / std::max<std::size_t>(declared, 1))
+      throw error({.message = "in <AlphaVector>: the policy declares more values than the limit", .where = {.file = file_},
+                   .expected = "vectorLength × numVectors at most " + std::to_string(options_.max_entries) +
+                               " (appl_policy_read_options::max_entries)",
+                   .found = std::to_string(length) + " × " + std::to_string(declared),
+                   .hint = "raise appl_policy_read_options::max_entries if the policy is genuine"});
     std::vector<alpha_vector> vectors;
+    vectors.reserve(declared);
     for (const auto& [key, v] : *set) {
       if (key == "<xmlattr>" || key == "<xmlcomment>") continue;
       const std::string where = "<" + key + "> " + std::to_string(vectors.size() + 1);
+      if (vectors.size() == declared)  // before allocating the vector beyond the checked total
+        fail("<AlphaVector>", "more vectors than numVectors", std::to_string(declared) + " vectors",
+             "at least " + std::to_string(declared + 1));
       if (key != "Vector" && key != "SparseVector")
         fail("<AlphaVector>", "unexpected <" + key + ">", "<Vector> or <SparseVector>");
       alpha_vector alpha;
@@ -146,13 +165,15 @@ class appl_policy_reader {
     return out;
   }
   std::string file_;
+  appl_policy_read_options options_;
 };
 
 }  // namespace io_detail
 
 /// Parses the text of an APPL `.policy` file; `file_name` is used in error messages.
-[[nodiscard]] inline alpha_vector_policy parse_appl_policy(std::string_view text, const std::string& file_name = {}) {
-  return io_detail::appl_policy_reader(file_name).read(text);
+[[nodiscard]] inline alpha_vector_policy parse_appl_policy(std::string_view text, const std::string& file_name = {},
+                                                           const appl_policy_read_options& options = {}) {
+  return io_detail::appl_policy_reader(file_name, options).read(text);
 }
 
 /// Reads an APPL `.policy` file.

@@ -181,6 +181,16 @@ void write_drn(std::ostream& out, const D& d, std::span<const prism_reward_struc
   if (!have_states || num_states == 0)
     throw error({.message = "missing or zero @nr_states", .where = {source}, .expected = "@nr_states and a positive count"});
   if (!model) throw error({.message = "missing @model line", .where = {source}});
+  // Refused before allocating: a count the rest of the file cannot hold ("state i" and "action a"
+  // lines, at least 8 and 7 bytes each), then the configured limit.
+  if (const std::size_t held = (text.size() - in.offset()) / 15 + 1; num_states > held)
+    throw error({.message = "@nr_states announces more states than the file can hold", .where = {source},
+                 .expected = "at most " + std::to_string(held) + " (a state and an action line each)",
+                 .found = std::to_string(num_states)});
+  if (num_states > options.max_states)
+    throw error({.message = "too many states", .where = {source},
+                 .expected = "at most " + std::to_string(options.max_states) + " (prism_read_options::max_states)",
+                 .found = std::to_string(num_states), .hint = "raise prism_read_options::max_states if the model is genuine"});
 
   sparse_dtmc_builder builder(static_cast<state_index>(num_states), options.tolerance);
   std::vector<std::vector<real>> rewards(reward_names.size(), std::vector<real>(num_states, 0.0));

@@ -69,6 +69,11 @@ struct prism_files {
 
 struct prism_read_options {
   real tolerance = 1e-6;  ///< on |Σ_t P(s,t) − 1| per row
+  /// A declared state or transition count above this is refused before anything is allocated
+  /// (2^28 states hold about 10 GB of chain and values). Counts a file cannot hold are refused
+  /// whatever this says: each transition takes a line, and each state at least one transition.
+  std::size_t max_states = std::size_t{1} << 28;
+  std::size_t max_transitions = std::size_t{1} << 30;
 };
 
 namespace detail::prism_text {
@@ -139,6 +144,8 @@ class line_reader {
   }
   [[nodiscard]] std::string_view line() const noexcept { return line_; }
   [[nodiscard]] std::size_t line_number() const noexcept { return line_number_; }
+  /// Bytes of the text consumed so far (up to the end of the current line).
+  [[nodiscard]] std::size_t offset() const noexcept { return std::min(pos_, text_.size()); }
   [[nodiscard]] bool at_end_of_line() {
     skip_space();
     return cursor_ >= line_.size();
@@ -291,6 +298,21 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
             "a DTMC header \"states transitions\"", "", "dtplan reads DTMCs from .tra files");
   if (n == 0 || n > std::uint64_t{std::numeric_limits<state_index>::max()})
     in.fail_at(1, "invalid number of states", "between 1 and 2^32-1", std::to_string(n));
+  // Refused before allocating: what no genuine file of this size declares, then the configured limits.
+  const std::uint64_t lines_held = text.size() / 6 + 1;  // "i j p\n" is at least 6 bytes
+  if (m > lines_held)
+    in.fail_at(1, "the header announces more transitions than the file can hold",
+               "at most " + std::to_string(lines_held) + " (one line of at least 6 bytes each)", std::to_string(m));
+  if (n > m)
+    in.fail_at(1, "the header announces more states than transitions",
+               "at most " + std::to_string(m) + " states (each needs an outgoing transition)", std::to_string(n));
+  if (n > options.max_states)
+    in.fail_at(1, "too many states", "at most " + std::to_string(options.max_states) + " (prism_read_options::max_states)",
+               std::to_string(n), "raise prism_read_options::max_states if the model is genuine");
+  if (m > options.max_transitions)
+    in.fail_at(1, "too many transitions",
+               "at most " + std::to_string(options.max_transitions) + " (prism_read_options::max_transitions)",
+               std::to_string(m), "raise prism_read_options::max_transitions if the model is genuine");
   const auto num_states = static_cast<state_index>(n);
   std::vector<state_index> rows, cols;
   std::vector<real> probs;

@@ -23,11 +23,16 @@
 #include <dtplan/reward.hpp>
 #include <dtplan/trajectory.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include <unistd.h>
 
 namespace dtplan {
 
@@ -109,6 +114,48 @@ inline std::string text_of(const point<3>& p) {
   } catch (const error& e) {
     detail::config_error(c, "/workspace", e.message(), e.expected(), e.found(), e.hint());
   }
+}
+
+/// The memory this machine has, in bytes (0 when it cannot be told).
+[[nodiscard]] inline std::uint64_t physical_memory_bytes() noexcept {
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGE_SIZE)
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page > 0) return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+#endif
+  return 0;
+}
+
+/// What a configuration's task holds, counted from the configuration alone.
+struct task_size_estimate {
+  std::uint64_t states = 0;   ///< hand cells × grasp flags × ball samples (an upper bound)
+  std::uint64_t actions = 0;  ///< hand moves × grasp flags
+  std::uint64_t bytes = 0;    ///< the least any solve needs: two value vectors and a policy per state
+};
+
+/// Counts the task of `c` on its workspace `ws` before anything is built, and refuses (an `error`
+/// naming /workspace) a task whose states cannot be indexed or whose least memory exceeds
+/// `budget_bytes` (0: the machine's memory), so that a mistyped step fails in a second instead of
+/// ending in an out-of-memory kill.
+inline task_size_estimate check_task_size(const task_config& c, const uniform_grid<3>& ws, std::uint64_t budget_bytes = 0) {
+  task_size_estimate e;
+  e.states = static_cast<std::uint64_t>(ws.size()) * 2 * static_cast<std::uint64_t>(c.trajectory.samples);
+  e.actions = 2;
+  for (std::size_t i = 0; i < 3; ++i)
+    e.actions *= static_cast<std::uint64_t>(std::llround(std::max<real>(0.0, (c.action.max[i] - c.action.min[i]) / c.action.step[i]))) + 1;
+  e.bytes = e.states * (2 * sizeof(real) + sizeof(action_index));
+  const std::string counted = std::to_string(ws.size()) + " hand cells × 2 × " + std::to_string(c.trajectory.samples) +
+                              " samples = " + std::to_string(e.states) + " states";
+  const std::string coarser = "use a coarser /workspace/step or fewer /trajectory/samples";
+  if (e.states + 2 > std::numeric_limits<state_index>::max())
+    detail::config_error(c, "/workspace", "the task has more states than a state index holds",
+                         "at most " + std::to_string(std::numeric_limits<state_index>::max() - 2) + " states", counted, coarser);
+  const std::uint64_t budget = budget_bytes ? budget_bytes : physical_memory_bytes();
+  if (budget && e.bytes > budget)
+    detail::config_error(c, "/workspace", "the task needs more memory than the machine has",
+                         "at most " + std::to_string(budget >> 20) + " MiB (" + std::to_string(2 * sizeof(real) + sizeof(action_index)) +
+                             " bytes per state for the values and the policy alone)",
+                         counted + ", at least " + std::to_string(e.bytes >> 20) + " MiB", coarser);
+  return e;
 }
 
 /// The hand moves of a configuration in grid steps: per axis the values min, min + step, ...,
@@ -308,6 +355,7 @@ decltype(auto) with_configured(const task_config& c, F&& f) {
     // The iCub arm works in its root frame: so does the whole task.
     const task_config r = config_in_root_frame(c);
     const uniform_grid<3> ws = configured_workspace(r);
+    check_task_size(r, ws);
     icub_arm_options arm{.side = c.controller.arm == "right" ? arm_side::right : arm_side::left,
                          .version = parse_icub_version(c.controller.version), .free_torso = true};
     cartesian_controller<icub_arm> controller(make_icub_arm(arm), ws, icub_home_posture(),
@@ -316,6 +364,7 @@ decltype(auto) with_configured(const task_config& c, F&& f) {
     return with_norm<MdpOnly>(r, ws, std::move(controller), std::forward<F>(f));
   }
   const uniform_grid<3> ws = configured_workspace(c);
+  check_task_size(c, ws);
   if (c.protocol == "authors") return with_authors_task(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
   return with_norm<MdpOnly>(c, ws, ideal_controller(ws, edge), std::forward<F>(f));
 }
