@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -90,8 +91,8 @@ TEST_CASE("authors' protocol: 10,584 states and 16 actions in the authors' order
 
 TEST_CASE("authors' protocol: a static ball, state rewards in cm, absorbing collision and goal states") {
   with_authors(authors("arm_s1"), [](const auto& task) {
-    // state 0: hand (-13, 57, 22) cm, ball 0 at (-10, 53, 35 + phi_1(-4)) cm (the authors' bump), top 3 cm up
-    const real z0 = 35.0 + phi(-4.0, 1.0);
+    // state 0: hand (-13, 57, 22) cm, ball 0 at its nominal pose (-10, 53, 35) cm, top 3 cm up
+    const real z0 = 35.0;
     const real d0 = std::sqrt(3.0 * 3.0 + 1.0 * 1.0 + (22.0 - z0) * (22.0 - z0));
     CHECK(task.reward(0, 0) == doctest::Approx(-d0).epsilon(1e-12));
     CHECK(task.reward(0, 15) == doctest::Approx(-d0).epsilon(1e-12));  // a state reward: any action
@@ -364,4 +365,26 @@ TEST_CASE("configuration: units are named, and a mix-up is an error") {
   CHECK(cm.simulator.sigma_m == doctest::Approx(0.03));
   CHECK(cm.simulator.mu_m == doctest::Approx(0.01));
   CHECK(cm.simulator.loop);
+}
+
+TEST_CASE("authors' protocol: the paper's Figure 7 numbers, 140 states, 501 transitions, P(F f) 0.36 / 0.48 / 0.51") {
+  // Published values (paper, Section 8 and Figure 7): one chain of 140 states and 501 transitions
+  // for every sigma, P(reaching a bad state) levelling off near 0.36, 0.48 and 0.51.
+  const std::array<real, 3> published{0.36, 0.48, 0.51};
+  for (int row = 1; row <= 3; ++row) {
+    with_authors(authors("arm_s" + std::to_string(row)), [&](const auto& task) {
+      const deterministic_policy pi = plan(task);
+      const authors_chain_result r = authors_chain(task, pi, {.initial = 0, .mu = 0.0, .sigma = static_cast<real>(row)});
+      CHECK(r.states == 140);
+      CHECK(r.transitions == 501);
+      const real p = check(r.chain, "P=? [ F \"unsafe\" ]").value;
+      CHECK(std::round(p * 100.0) / 100.0 == doctest::Approx(published[static_cast<std::size_t>(row - 1)]));
+    });
+  }
+  // With the deterministic z bump in the domain (the facts file's reading) the chain is another one.
+  const task_config bump = read_task_config(config_dir() / "authors_bump_arm_s1.json");
+  with_authors(bump, [](const auto& task) {
+    const authors_chain_result r = authors_chain(task, plan(task), {.initial = 0, .mu = 0.0, .sigma = 1.0});
+    CHECK(r.states != 140);
+  });
 }
