@@ -92,6 +92,8 @@ const authors_row authors_rows[] = {
     {"authors_free_nonoise", "7", NAN}, {"authors_free_s1", "9", NAN}, {"authors_free_s2", "11", NAN},
     {"authors_free_s3", "19", NAN},     {"authors_arm_s1", "8", 0.36}, {"authors_arm_s2", "11", 0.48},
     {"authors_arm_s3", "fail", 0.51},
+    // The facts file's reading, with the z bump in the domain: not what the authors' checker was given.
+    {"authors_bump_arm_s1", "8", NAN},
 };
 
 // Runs the authors' rows; prints their table; fills the JSON and the curve file.
