@@ -4,6 +4,7 @@
 /// file, a memory-mapped view of one, writing through a temporary file, and exact number formatting.
 #include <dtplan/core/error.hpp>
 #include <dtplan/fwd.hpp>
+#include <dtplan/io/atomic_file.hpp>
 
 #include <charconv>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 #if __has_include(<sys/mman.h>) && __has_include(<unistd.h>) && __has_include(<fcntl.h>)
 #include <fcntl.h>
@@ -121,41 +123,10 @@ inline std::string format_real(real x, int precision = 0) {
   return buffer;
 }
 
-/// Writes a file through `writer(std::ostream&)` into a temporary file next to it, then renames it,
-/// so that an interrupted run never leaves a half-written file behind.
+/// Writes a file whole or not at all (`dtplan::write_file_atomically`).
 template <class Writer>
 void write_file_atomically(const std::filesystem::path& path, Writer&& writer) {
-  auto tmp = path;
-  tmp += ".tmp-dtplan";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw error({.message = "cannot create file", .where = {.file = tmp.string()},
-                   .hint = "check that the directory exists and is writable"});
-    try {
-      writer(out);
-    } catch (...) {
-      out.close();
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw error({.message = "error while writing file", .where = {.file = tmp.string()}});
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw error({.message = "cannot rename the temporary file into place: " + ec.message(),
-                 .where = {.file = path.string()}});
-  }
+  dtplan::write_file_atomically(path, std::forward<Writer>(writer));
 }
 
 /// Lower-cased extension of a path (".pomdp", ".mdp", ...).
