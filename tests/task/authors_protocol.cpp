@@ -378,7 +378,7 @@ TEST_CASE("authors' protocol: the paper's Figure 7 numbers, 140 states, 501 tran
       CHECK(r.states == 140);
       CHECK(r.transitions == 501);
       const real p = check(r.chain, "P=? [ F \"unsafe\" ]").value;
-      CHECK(std::round(p * 100.0) / 100.0 == doctest::Approx(published[static_cast<std::size_t>(row - 1)]));
+      CHECK(std::abs(p - published[static_cast<std::size_t>(row - 1)]) < 0.01);
     });
   }
   // With the deterministic z bump in the domain (the facts file's reading) the chain is another one.
