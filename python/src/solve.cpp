@@ -13,6 +13,7 @@
 #include <dtplan/solver/pbvi.hpp>
 #include <dtplan/solver/policy_iteration.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/pomdp_evaluation.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/topological_value_iteration.hpp>
 #include <dtplan/solver/value_iteration.hpp>
@@ -425,6 +426,63 @@ void bind_solvers(py::module_& m) {
             return u.updater.predict(belief_of(b, u.updater.model().num_states()), a);
           },
           py::arg("belief"), py::arg("action"), "The predicted next-state distribution sum_s T(. | s, a) b(s).");
+
+  // ---- evaluating a belief policy
+  m.def(
+      "simulate",
+      [](const sparse_pomdp& p, std::shared_ptr<alpha_vector_policy> policy, std::size_t episodes, std::size_t horizon,
+         std::uint64_t seed) {
+        // The checks of `dtplan simulate MODEL POLICY`.
+        if (policy->num_states() != p.num_states())
+          throw error({.message = "the policy does not fit the model",
+                       .expected = std::to_string(p.num_states()) + " values per vector (the model's states)",
+                       .found = std::to_string(policy->num_states()),
+                       .hint = "give the model the policy was computed for"});
+        for (const auto& v : policy->vectors())
+          if (v.action >= p.num_actions())
+            throw error({.message = "the policy uses action " + std::to_string(v.action),
+                         .expected = "actions below " + std::to_string(p.num_actions())});
+        if (episodes == 0) throw error({.message = "invalid episodes", .expected = "at least 1", .found = "0"});
+        simulation_result r;
+        {
+          py::gil_scoped_release release;
+          r = simulate_policy(p, *policy, {.episodes = episodes, .horizon = horizon, .seed = seed});
+        }
+        py::dict out;
+        out["episodes"] = r.episodes;
+        out["horizon"] = r.horizon;
+        out["seed"] = seed;
+        out["mean"] = r.mean;
+        out["half_width"] = r.half_width;
+        out["low"] = r.low();
+        out["high"] = r.high();
+        out["stddev"] = r.stddev;
+        return out;
+      },
+      py::arg("pomdp"), py::arg("policy"), py::kw_only(), py::arg("episodes") = 1000, py::arg("horizon") = 0,
+      py::arg("seed") = 1,
+      "Monte-Carlo evaluation of an alpha-vector policy on a POMDP, as `dtplan simulate MODEL POLICY`:\n"
+      "episodes from states drawn from b0, the policy's action at the tracked belief, the mean of\n"
+      "sum_t gamma^t R(s_t, a_t) over horizon steps (0: until gamma^t < 1e-3) and its 95% interval\n"
+      "(keys of `dtplan simulate --json`). Episode k draws from a generator seeded with (seed, k).");
+  m.def(
+      "evaluate",
+      [](const sparse_pomdp& p, std::shared_ptr<alpha_vector_policy> policy, real tolerance, std::size_t max_beliefs) {
+        exact_evaluation_result r;
+        {
+          py::gil_scoped_release release;
+          r = evaluate_policy_exact(p, *policy, {.tolerance = tolerance, .max_beliefs = max_beliefs});
+        }
+        py::dict out;
+        out["lower"] = r.lower;
+        out["upper"] = r.upper;
+        out["horizon"] = r.horizon;
+        out["beliefs"] = r.beliefs;
+        return out;
+      },
+      py::arg("pomdp"), py::arg("policy"), py::kw_only(), py::arg("tolerance") = 1e-6, py::arg("max_beliefs") = 2000000,
+      "The value at b0 of following the policy, exactly, as an interval [lower, upper] of width <= tolerance\n"
+      "(the belief tree the policy reaches; small discounted models).");
 
   // ---- APPL .policy files
   m.def(
