@@ -40,7 +40,7 @@ class ProgressReport:
 
 _Progress = Optional[Callable[[ProgressReport], Any]]
 
-class SparseMdp:
+class _MdpTables:  # stub-only: the members SparseMdp and SparsePomdp share (neither derives from the other)
     num_states: int
     num_actions: int
     num_transitions: int
@@ -58,11 +58,13 @@ class SparseMdp:
     def transitions(self, s: int, a: int) -> tuple[npt.NDArray[np.uint32], npt.NDArray[np.float64]]: ...
     def reward(self, s: int, a: int) -> float: ...
     def check(self, tolerance: float = ...) -> list[str]: ...
+
+class SparseMdp(_MdpTables):
     @staticmethod
     def from_arrays(transitions: Any, rewards: npt.ArrayLike, discount: float, initial: Optional[npt.ArrayLike] = ...,
                     state_names: Optional[Sequence[str]] = ..., action_names: Optional[Sequence[str]] = ...) -> "SparseMdp": ...
 
-class SparsePomdp(SparseMdp):
+class SparsePomdp(_MdpTables):
     num_observations: int
     num_observation_entries: int
     observation_row_offsets: npt.NDArray[np.uint64]
@@ -72,7 +74,7 @@ class SparsePomdp(SparseMdp):
     def as_mdp(self) -> SparseMdp: ...
     def observations(self, a: int, next_state: int) -> tuple[npt.NDArray[np.uint32], npt.NDArray[np.float64]]: ...
     @staticmethod
-    def from_arrays(transitions: Any, rewards: npt.ArrayLike, observations: Any, discount: float,  # type: ignore[override]
+    def from_arrays(transitions: Any, rewards: npt.ArrayLike, observations: Any, discount: float,
                     initial: Optional[npt.ArrayLike] = ...) -> "SparsePomdp": ...
 
 class SparseDtmc:

@@ -110,3 +110,22 @@ def test_no_leak_over_ten_thousand_solves(data):
     print(f"\n10^4 solves: RSS {rss0} -> {rss1} kB ({rss1 - rss0:+d} kB), Python heap {python_growth:+d} B")
     assert rss1 - rss0 < 2048
     assert python_growth < 64 * 1024
+
+
+def test_call_overhead_on_the_paper_mdp_is_below_five_percent():
+    # python/bench/overhead.py measures the same at length; here 10 solves of the paper MDP
+    # (the catch task's default configuration, 10,584 states): the Python call's wall time
+    # against the solver's own time inside the C++ call.
+    m = dtplan.Task.from_config({}).materialise()
+    assert m.num_states == 10584
+    dtplan.solve(m)
+    over, inner = [], []
+    for _ in range(10):
+        t0 = time.perf_counter()
+        r = dtplan.solve(m)
+        over.append(time.perf_counter() - t0 - r.time_s)
+        inner.append(r.time_s)
+    ratio = float(np.median(over) / np.median(inner))
+    print(f"\npaper MDP solve: C++ {np.median(inner) * 1e3:.3f} ms, Python overhead {np.median(over) * 1e6:.1f} us "
+          f"({100 * ratio:.2f} %)")
+    assert ratio < 0.05
