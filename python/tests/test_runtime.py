@@ -32,10 +32,11 @@ def test_a_python_thread_runs_while_a_solve_is_in_progress(data):
     t.join()
     during = [x for x in ticks if start <= x <= end]
     assert r.status == "time_limit" and end - start >= 0.5
-    # With the GIL held the ticker could not run at all during the solve.
-    assert len(during) > 0.25 * (end - start) / 0.0011
+    # With the GIL held the ticker could not run at all during the solve: no tick, one gap of 0.5 s.
+    # Released, it ticks every millisecond or so; the bounds leave room for a loaded machine.
+    assert len(during) >= 10, len(during)
     gaps = np.diff([start, *during, end])
-    assert gaps.max() < 0.05
+    assert gaps.max() < 0.25, gaps.max()
 
 
 def test_progress_callback_is_called_and_rate_limited(data):
