@@ -96,3 +96,28 @@ def test_simulate_refuses_a_wrong_policy(task):
         task.simulate(np.zeros(3, dtype=int), episodes=1)
     with pytest.raises(dtplan.Error, match="unknown agent"):
         task.simulate(np.zeros(task.num_states, dtype=int), episodes=1, agent="robot")
+
+
+def test_pomdp_configuration_materialises_as_dtplan_generate(configs, cli, tmp_path):
+    t = dtplan.Task.from_config(configs / "fig6_pomdp_static.json")
+    assert t.is_pomdp and t.model == "pomdp"
+    p = t.materialise()
+    assert isinstance(p, dtplan.SparsePomdp) and (p.num_states, p.num_observations) == (404, 404)
+    dtplan.write_model(p, tmp_path / "py.pomdp")
+    cli.run("generate", configs / "fig6_pomdp_static.json", tmp_path / "cli.pomdp")
+    assert (tmp_path / "py.pomdp").read_bytes() == (tmp_path / "cli.pomdp").read_bytes()
+    # A state policy runs on a POMDP task's underlying MDP, as dtplan simulate-task does.
+    sol = dtplan.solve(p.as_mdp())
+    assert t.simulate(sol, episodes=20).statistics["episodes"] == 20
+
+
+def test_icub_agent_equals_simulate_task(task, cli, configs, tmp_path):
+    sol = dtplan.solve(task.materialise())
+    policy = tmp_path / "p.csv"
+    policy.write_text("state,action\n" + "".join(f"{task.state_name(s)},{task.action_name(a)}\n"
+                                                 for s, a in enumerate(sol.policy)))
+    sim = task.simulate(sol, episodes=20, seed=2, agent="icub")
+    j = cli.json("simulate-task", configs / "fig6_free_s1.json", "--policy", policy, "--episodes", "20", "--seed", "2",
+                 "--agent", "icub")
+    for key in ("catches", "collisions", "misses", "catch_rate", "steps_to_catch_mean", "agent"):
+        assert sim.statistics[key] == j[key]
