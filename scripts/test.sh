@@ -10,7 +10,12 @@ bash scripts/install_deps.sh
 preset=${PRESET:-release}
 jobs=${JOBS:-$(nproc)}
 start=$(date +%s)
-cmake --preset "$preset" -G Ninja >/dev/null
+# The Python package and its pytest suite (python/) build with every preset but the sanitizer ones
+# (an instrumented extension needs the sanitizer runtime preloaded into the interpreter);
+# DTPLAN_BUILD_PYTHON=OFF scripts/test.sh leaves it out.
+python=ON
+case "$preset" in asan | fuzz) python=OFF ;; esac
+cmake --preset "$preset" -G Ninja -DDTPLAN_BUILD_PYTHON="${DTPLAN_BUILD_PYTHON:-$python}" >/dev/null
 cmake --build --preset "$preset" -j "$jobs"
 ctest --preset "$preset" -j "$jobs"
 echo "dtplan: tests of preset '$preset' passed in $(( $(date +%s) - start )) s"
