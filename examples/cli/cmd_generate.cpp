@@ -1,16 +1,21 @@
-// dtplan generate CONFIG.json OUT.pomdp|OUT.pomdpx|OUT.mdp [--json]
+// dtplan generate CONFIG.json OUT.pomdp|OUT.pomdpx|OUT.mdp [--json] [--factored]
 //
 // The paper's Domain Generator and DDL Generator in one step: reads a catch-task
 // configuration, builds the composed task, materialises its tables and writes them in the
 // format named by the output's extension. An MDP configuration written as .pomdp or .pomdpx
 // becomes a POMDP with full observability (one observation per state), as the paper's system
 // wrote its MDPs for APPL; a POMDP configuration written as .mdp keeps its MDP part.
+// --factored (OUT.pomdpx only) writes the task factored instead of flat: state variables hand,
+// grasp and ball, a table per variable, rewards over the variables they depend on
+// (problems/catch_factored.hpp): kilobytes where the flat file takes tens of MB, and what APPL/SARSOP
+// loads in seconds. The flat form stays the default, so that existing scripts get the same file.
 #include "command.hpp"
 
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_task.hpp>
+#include <dtplan/problems/catch_factored.hpp>
 #if __has_include(<dtplan/io/pomdpx.hpp>)
 #include <dtplan/io/pomdpx.hpp>
 #define DTPLAN_GENERATE_POMDPX 1
@@ -19,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -31,7 +37,53 @@ struct generate_options {
   std::string config;
   std::string output;
   bool json = false;
+  bool factored = false;
 };
+
+/// The factored POMDPX: composed from the task without materialising its flat tables.
+void run_generate_factored(const generate_options& o, const dtplan::task_config& config,
+                           std::chrono::steady_clock::time_point start) {
+  namespace fs = std::filesystem;
+  std::size_t states = 0, actions = 0, observations = 0;
+  const dtplan::factored_pomdpx doc = dtplan::with_task(config, [&](const auto& task) {
+    states = task.num_states();
+    actions = task.num_actions();
+    if constexpr (dtplan::Pomdp<std::decay_t<decltype(task)>>) observations = task.num_observations();
+    return dtplan::catch_factored_pomdpx(task);
+  });
+  const double generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto write_start = std::chrono::steady_clock::now();
+  dtplan::write_pomdpx(doc, fs::path(o.output));
+  const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+  const auto bytes = fs::file_size(o.output);
+  std::size_t entries = 0;
+  nlohmann::json vars = nlohmann::json::array();
+  for (const auto& v : doc.states)
+    vars.push_back({{"name", v.name}, {"values", v.values.size()}, {"observed", v.observed}});
+  for (const auto* group : {&doc.initial, &doc.transitions, &doc.observation_tables, &doc.rewards})
+    for (const auto& t : *group) entries += t.entries.size();
+  if (o.json) {
+    nlohmann::json out{{"config", o.config},   {"name", config.name},
+                       {"model", config.model == "pomdp" ? "pomdp" : "mdp"},
+                       {"output", o.output},   {"format", "pomdpx"},
+                       {"factored", true},     {"states", states},
+                       {"actions", actions},   {"observations", observations},
+                       {"state_variables", vars}, {"entries", entries},
+                       {"bytes", bytes},       {"time_s", generation_s},
+                       {"write_time_s", write_s}};
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%s: %zu states, %zu actions", config.name.empty() ? o.config.c_str() : config.name.c_str(), states,
+                actions);
+    if (observations) std::printf(", %zu observations", observations);
+    std::printf("; factored:");
+    for (const auto& v : doc.states)
+      std::printf(" %s %zu%s", v.name.c_str(), v.values.size(), v.observed ? " (observed)" : " (hidden)");
+    std::printf(", %zu table entries, %ju bytes; composed in %.3f s, written to %s in %.3f s\n", entries,
+                static_cast<std::uintmax_t>(bytes), generation_s, o.output.c_str(), write_s);
+  }
+  dtplan::cli::set_exit_status(dtplan::cli::ok);
+}
 
 void run_generate(const generate_options& o) {
   namespace fs = std::filesystem;
@@ -42,9 +94,15 @@ void run_generate(const generate_options& o) {
 #ifndef DTPLAN_GENERATE_POMDPX
   if (ext == ".pomdpx") throw dtplan::error("POMDPX output is not available in this build; write OUT.pomdp");
 #endif
+  if (o.factored && ext != ".pomdpx")
+    throw dtplan::error({.message = "--factored writes POMDPX", .expected = "OUT.pomdpx", .found = o.output});
   const auto start = std::chrono::steady_clock::now();
   const dtplan::task_config config = dtplan::read_task_config(o.config);
   const bool is_pomdp = config.model == "pomdp";
+  if (o.factored) {
+    run_generate_factored(o, config, start);
+    return;
+  }
   // The tables: a POMDP for a POMDP configuration, else an MDP.
   std::variant<dtplan::sparse_mdp, dtplan::sparse_pomdp> tables;
   if (is_pomdp && ext != ".mdp") {
@@ -117,6 +175,9 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("config", o->config, "task configuration (JSON)")->required()->check(CLI::ExistingFile);
        cmd->add_option("output", o->output, "output model: OUT.pomdp, OUT.pomdpx or OUT.mdp")->required();
        cmd->add_flag("--json", o->json, "print the figures as JSON");
+       cmd->add_flag("--factored", o->factored,
+                     "OUT.pomdpx: write the task factored (hand, grasp, ball variables; what SARSOP loads fast) "
+                     "instead of flat");
        cmd->callback([o] { run_generate(*o); });
      }});
 
