@@ -86,8 +86,9 @@ const sparse_mdp& mdp_of(const py::handle& model);
 
 /// A progress callback that calls `callback(report)` with the GIL held, at most once every
 /// `interval` seconds (the reports in between are dropped; the first is always delivered).
-/// Empty when `callback` is None. An exception raised by the callback stops the solver and
-/// propagates to the caller.
+/// An exception raised by the callback stops the solver and propagates to the caller. With or
+/// without a callback (None), a pending Ctrl-C is handled at the solver's progress reports and
+/// raises KeyboardInterrupt.
 progress_callback python_progress(const py::object& callback, double interval);
 
 void bind_models(py::module_& m);

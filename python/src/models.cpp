@@ -152,8 +152,8 @@ dtmc_model from_prism(prism_model m) {
 using any_model = std::variant<sparse_mdp, sparse_pomdp, dtmc_model>;
 
 // Every format the library reads, by extension (see read_model's docstring). Runs without the GIL.
-any_model read_any(const fs::path& path, const std::optional<std::string>& lab, const std::vector<std::string>& srew,
-                   const std::vector<std::string>& trew) {
+any_model read_any(const fs::path& path, const std::optional<fs::path>& lab, const std::vector<fs::path>& srew,
+                   const std::vector<fs::path>& trew) {
   const std::string ext = io_detail::lower_extension(path);
   if (ext == ".drn") return from_prism(read_drn(path));
   if (ext == ".tra" || (ext == ".gz" && path.stem().extension() == ".tra")) {
@@ -391,8 +391,8 @@ void bind_models(py::module_& m) {
 
   m.def(
       "read_model",
-      [](const fs::path& path, std::optional<std::string> lab, std::vector<std::string> srew,
-         std::vector<std::string> trew) -> py::object {
+      [](const fs::path& path, std::optional<fs::path> lab, std::vector<fs::path> srew,
+         std::vector<fs::path> trew) -> py::object {
         any_model model;
         {
           py::gil_scoped_release release;  // parsing a large file takes time: other Python threads run meanwhile
@@ -402,8 +402,8 @@ void bind_models(py::module_& m) {
         if (auto* d = std::get_if<dtmc_model>(&model)) return py::cast(std::make_shared<dtmc_model>(std::move(*d)));
         return py::cast(std::make_shared<sparse_mdp>(std::get<sparse_mdp>(std::move(model))));
       },
-      py::arg("path"), py::kw_only(), py::arg("lab") = py::none(), py::arg("srew") = std::vector<std::string>(),
-      py::arg("trew") = std::vector<std::string>(),
+      py::arg("path"), py::kw_only(), py::arg("lab") = py::none(), py::arg("srew") = std::vector<fs::path>(),
+      py::arg("trew") = std::vector<fs::path>(),
       "Reads a model file, the format chosen by extension and content:\n"
       "  .mdp / .pomdp (Cassandra; a file with 'observations:' is a POMDP) -> SparseMdp / SparsePomdp\n"
       "  .pomdpx -> SparsePomdp\n"

@@ -47,8 +47,29 @@ state_set state_set_of(const py::handle& states, std::size_t num_states, const c
   return set;
 }
 
+namespace {
+
+/// Ctrl-C while a solver runs: the pending signal is handled (with the GIL) at most every 0.1 s,
+/// and KeyboardInterrupt unwinds the solver to the caller.
+void check_signals() {
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+progress_callback interrupt_only() {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [last](const progress_report&) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::milliseconds(100)) return;
+    *last = now;
+    py::gil_scoped_acquire gil;
+    check_signals();
+  };
+}
+
+}  // namespace
+
 progress_callback python_progress(const py::object& callback, double interval) {
-  if (callback.is_none()) return {};
+  if (callback.is_none()) return interrupt_only();
   if (!PyCallable_Check(callback.ptr()))
     throw error({.message = "progress is not callable", .expected = "a function of one ProgressReport, or None"});
   if (!(interval >= 0.0))
@@ -71,7 +92,7 @@ progress_callback python_progress(const py::object& callback, double interval) {
     s->last = now;
     py::gil_scoped_acquire gil;
     s->callback(r);  // an exception is py::error_already_set: it unwinds the solver to the caller
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();  // Ctrl-C while a solver runs
+    check_signals();
   };
 }
 

@@ -131,8 +131,9 @@ pomdp_result solve_pomdp(const sparse_pomdp& loaded, std::string algorithm, std:
 
   pomdp_result out;
   point_based_result& r = out.r;
-  // The command line asks SARSOP for a report every second; a Python callback sets its own interval.
-  const double interval = progress ? progress_interval : 1.0;
+  // Reports: as often as the Python callback asks for them (progress_interval), else every 0.1 s for
+  // the Ctrl-C check alone (python_progress). They do not change what the solver computes.
+  const double interval = progress_interval;
   if (algorithm == "sarsop") {
     r = solve(sarsop{.precision = precision, .timeout_s = timeout, .progress_interval_s = interval, .progress = progress},
               solved);
@@ -317,7 +318,8 @@ void bind_solvers(py::module_& m) {
           pomdp_result r;
           {
             py::gil_scoped_release release;
-            r = solve_pomdp(p, algorithm, precision, discount, timeout, horizon, callback, progress_interval);
+            r = solve_pomdp(p, algorithm, precision, discount, timeout, horizon, callback,
+                            progress.is_none() ? 0.1 : progress_interval);
           }
           return py::cast(std::make_shared<pomdp_result>(std::move(r)));
         }

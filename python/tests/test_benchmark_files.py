@@ -26,8 +26,8 @@ def test_prism_benchmark_checks_as_the_cli(benchmark_data, cli):
     d = benchmark_data / "dtmc" / "dice"
     if not (d / "dice.tra").exists():
         pytest.fail(f"{d} is missing from the benchmark data")
-    chain = dtplan.read_model(d / "dice.tra", lab=str(d / "dice.lab"), srew=[str(d / "dice.srew")],
-                              trew=[str(d / "dice.trew")])
+    chain = dtplan.read_model(d / "dice.tra", lab=d / "dice.lab", srew=[d / "dice.srew"],
+                              trew=[d / "dice.trew"])
     for prop in ['P=? [ F "target" ]', 'P=? [ F<=10 "target" ]', 'R{"coin_flips"}=? [ F "done" ]']:
         r = dtplan.check(chain, prop)
         j = cli.json("check", d / "dice.tra", d / "dice.lab", prop, "--srew", d / "dice.srew", "--trew", d / "dice.trew")

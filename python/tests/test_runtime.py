@@ -130,3 +130,16 @@ def test_call_overhead_on_the_paper_mdp_is_below_five_percent():
     print(f"\npaper MDP solve: C++ {np.median(inner) * 1e3:.3f} ms, Python overhead {np.median(over) * 1e6:.1f} us "
           f"({100 * ratio:.2f} %)")
     assert ratio < 0.05
+
+
+def test_ctrl_c_interrupts_a_solve(data):
+    import signal
+
+    m = dtplan.read_model(data / "grid.pomdp")
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        dtplan.solve(m, algorithm="sarsop", precision=0.0, timeout=20)
+    timer.join()
+    assert time.perf_counter() - start < 5

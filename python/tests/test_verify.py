@@ -80,7 +80,7 @@ def test_exported_chain_files_equal_the_cli(data, cli, tmp_path):
     # Reading the files back: a SparseDtmc that checks as the CLI does on the same files.
     for f in ("cli.drn", "cli.tra"):
         drn = f.endswith(".drn")
-        d = dtplan.read_model(tmp_path / f) if drn else dtplan.read_model(tmp_path / f, srew=[str(tmp_path / "cli.srew")])
+        d = dtplan.read_model(tmp_path / f) if drn else dtplan.read_model(tmp_path / f, srew=[tmp_path / "cli.srew"])
         assert isinstance(d, dtplan.SparseDtmc) and d.num_states == 3
         assert np.array_equal(d.reward_structures[list(d.reward_structures)[0]][0], chain.state_rewards)
         args = [tmp_path / f] if drn else [tmp_path / "cli.tra", tmp_path / "cli.lab"]
