@@ -37,7 +37,7 @@ def main():
     for sigma in (1, 2, 3):
         curves[sigma] = curve(CONFIGS / f"fig6_arm_s{sigma}.json")
         for k, p in zip(STEPS, curves[sigma]):
-            print(f"{k},{sigma},{p:.10g}")
+            print(f"{k},{sigma},{p!r}")  # round-trip digits
     try:
         import matplotlib
 
