@@ -48,6 +48,9 @@ def test_induced_check_equals_the_cli(data, cli, tmp_path, policy_file, prop):
     assert (r.status, r.iterations, r.num_states) == (j["status"], j["iterations"], j["states"])
     if "holds" in j:
         assert (r.holds, r.undecided) == (j["holds"], j["undecided"])
+        assert r.satisfied[0] == r.holds  # state 0, "home", is the initial state
+    else:
+        assert r.satisfied is None
     per_state = _values_csv(out)
     for k in ("values", "lower", "upper"):
         assert np.array_equal(getattr(r, k), per_state[k.rstrip("s") if k == "values" else k])
@@ -153,7 +156,7 @@ def test_constrained_synthesis_meets_epsilon_by_the_checker():
     assert c.policy.shape == (3, 2) and np.allclose(c.policy.sum(axis=1), 1.0)
     assert c.reward == pytest.approx(2.0 + 0.5 * (3.0 - 2.0), abs=1e-6)  # risk 0.1: fast half the time
     low = dtplan.min_risk(m, [2])
-    assert low["value"] == 0.0 and list(low["policy"])[0] == 0
+    assert low["value"] == 0.0 == c.min_risk and list(low["policy"])[0] == 0
     assert dtplan.solve_constrained(m, [2], epsilon=0.5).status == "unconstrained"
     with pytest.raises(dtplan.Error, match="out of range"):
         dtplan.solve_constrained(m, [7])
