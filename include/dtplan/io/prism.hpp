@@ -645,7 +645,10 @@ void write_prism_tra(std::ostream& out, const D& d) {
     }
 }
 
-/// `.lab`: the labels of a chain that lists them (`labels()`), "init" first as PRISM does.
+/// `.lab`: the labels of a chain that lists them (`labels()`), "init" first as PRISM does (the
+/// support of the initial distribution when the chain has no "init" label); the other
+/// names written as PRISM identifiers that are not keywords (`identifier`), as in the `.pm`, since a
+/// property names them between quotes and PRISM's parser rejects a keyword there.
 template <Dtmc D>
   requires detail::prism_text::listed_labels<D>
 void write_prism_lab(std::ostream& out, const D& d) {
@@ -653,8 +656,20 @@ void write_prism_lab(std::ostream& out, const D& d) {
   for (const auto& entry : d.labels())
     if (std::get<0>(entry) == "init") ordered.insert(ordered.begin(), {std::string(std::get<0>(entry)), &std::get<1>(entry)});
     else ordered.emplace_back(std::string(std::get<0>(entry)), &std::get<1>(entry));
+  // PRISM takes the initial states from "init" (an imported .lab without it: "no initial states").
+  state_set initial;
+  if (ordered.empty() || ordered.front().first != "init") {
+    initial = state_set(d.num_states());
+    for (auto [s, p] : d.initial_distribution())
+      if (p > 0.0) initial.insert(s);
+    ordered.insert(ordered.begin(), {"init", &initial});
+  }
   out << "# Labels\n";
-  for (std::size_t i = 0; i < ordered.size(); ++i) out << (i ? " " : "") << i << "=\"" << ordered[i].first << '"';
+  for (std::size_t i = 0; i < ordered.size(); ++i) {
+    const std::string& name = ordered[i].first;
+    out << (i ? " " : "") << i << "=\""
+        << (name == "init" || name == "deadlock" ? name : detail::prism_text::identifier(name)) << '"';
+  }
   out << '\n';
   for (state_index s = 0; s < d.num_states(); ++s) {
     bool any = false;
@@ -667,9 +682,10 @@ void write_prism_lab(std::ostream& out, const D& d) {
   }
 }
 
-/// `.srew`: header with the structure's name, "n k", then the non-zero "i r".
+/// `.srew`: header with the structure's name (as a PRISM identifier), "n k", then the non-zero "i r".
 inline void write_prism_srew(std::ostream& out, std::span<const real> rewards, std::string_view name = "") {
-  out << "# Reward structure" << (name.empty() ? "" : " \"" + std::string(name) + "\"") << "\n# State rewards\n";
+  out << "# Reward structure" << (name.empty() ? "" : " \"" + detail::prism_text::identifier(name) + "\"")
+      << "\n# State rewards\n";
   const auto k = std::count_if(rewards.begin(), rewards.end(), [](real r) { return r != 0.0; });
   out << rewards.size() << ' ' << k << '\n';
   for (std::size_t s = 0; s < rewards.size(); ++s)
@@ -686,7 +702,8 @@ inline void write_prism_trew(std::ostream& out, const sparse_dtmc& d, std::span<
   if (rewards.size() != d.num_transitions())
     throw error({.message = "transition rewards do not fit the chain", .expected = std::to_string(d.num_transitions()),
                  .found = std::to_string(rewards.size())});
-  out << "# Reward structure" << (name.empty() ? "" : " \"" + std::string(name) + "\"") << "\n# Transition rewards\n";
+  out << "# Reward structure" << (name.empty() ? "" : " \"" + detail::prism_text::identifier(name) + "\"")
+      << "\n# Transition rewards\n";
   const auto k = std::count_if(rewards.begin(), rewards.end(), [](real r) { return r != 0.0; });
   out << d.num_states() << ' ' << k << '\n';
   for (state_index s = 0; s < d.num_states(); ++s)
