@@ -10,7 +10,8 @@
 /// "init" marks the start pairs. A pair whose node is open (successors unknown) is made absorbing
 /// and labelled `frontier_label` (unless `frontier_filter` leaves its state out): what happens after it is unknown, so a reachability probability
 /// is bracketed by reading the frontier as never reaching the target (lower) and as reaching it
-/// (upper) (verify/check_policy.hpp). Rewards: R(s, action(n)) as state rewards (0 at the frontier).
+/// (upper) (verify/check_policy.hpp). Pairs at open nodes with the same labels are lumped into one
+/// absorbing state (bisimilar), so the frontier costs a few states, not |frontier| × |support|. Rewards: R(s, action(n)) as state rewards (0 at the frontier).
 ///
 /// Throws when a closed node has no edge for an observation that can occur, naming the node, the
 /// state and the observation, and when the product would exceed `max_states`.
@@ -52,8 +53,8 @@ struct product_state {
 
 struct product_chain {
   sparse_dtmc dtmc;
-  std::vector<product_state> states;  ///< product index → (s, n)
-  std::size_t frontier_states = 0;    ///< pairs at open nodes
+  std::vector<product_state> states;  ///< product index → (s, n); at the frontier, one pair of its class
+  std::size_t frontier_states = 0;    ///< states at open nodes (one per class of equally labelled pairs)
 };
 
 /// The product of `m` and `controller`, with `labels` (sets of model states) lifted to the pairs.
@@ -100,6 +101,22 @@ template <Pomdp M>
     return it->second;
   };
 
+  // Pairs at open nodes are absorbing, so two of them with the same labels (and the same frontier
+  // mark) are bisimilar: each such class is one state, which keeps the product near the size of its
+  // explored part however wide the frontier is.
+  std::unordered_map<std::string, state_index> sinks;
+  auto frontier_sink = [&](state_index s, controller_node n) {
+    std::string signature(labels.size() + 1, '0');
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (labels[k].second.contains(s)) signature[k] = '1';
+    if (options.frontier_filter.size() == 0 || options.frontier_filter.contains(s)) signature.back() = '1';
+    const auto it = sinks.find(signature);
+    if (it != sinks.end()) return it->second;
+    const state_index i = find_or_add(s, n);
+    sinks.emplace(std::move(signature), i);
+    return i;
+  };
+
   const sparse_distribution& start = options.initial.empty() ? m.initial_belief() : options.initial;
   sparse_distribution initial;
   for (auto [s, p] : start)
@@ -134,7 +151,7 @@ template <Pomdp M>
                                   std::to_string(o) + ", which can follow action " + std::to_string(a) + " from state " +
                                   std::to_string(s),
                        .hint = "give the node an edge for every observation it can see, or mark it open"});
-        transitions.push_back({i, find_or_add(next, *to), t * q});
+        transitions.push_back({i, controller.is_open(*to) ? frontier_sink(next, *to) : find_or_add(next, *to), t * q});
       }
     }
   }
