@@ -138,8 +138,8 @@ def test_ctrl_c_interrupts_a_solve(data):
     m = dtplan.read_model(data / "grid.pomdp")
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     start = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt):  # the timer starts inside: its signal cannot escape the test
+        timer.start()
         dtplan.solve(m, algorithm="sarsop", precision=0.0, timeout=20)
     timer.join()
     assert time.perf_counter() - start < 5
