@@ -37,12 +37,6 @@ int run_authors(const task_config& config, const Task& task, const sparse_mdp& m
   const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
-  const auto open = [](const std::filesystem::path& path) {
-    std::ofstream out(path);
-    if (!out) throw error({.message = "cannot write " + path.string(), .hint = "check that --out names a writable directory"});
-    out.precision(17);
-    return out;
-  };
   report["protocol"] = "authors";
   std::fprintf(stderr, "[catch] solve: value iteration on %zu states (the authors' protocol)\n", m.num_states());
   const mdp_solution sol = plan_authors(m);
@@ -51,7 +45,7 @@ int run_authors(const task_config& config, const Task& task, const sparse_mdp& m
                       {"iterations", sol.iterations}, {"bound", number_or_null(sol.bound)},
                       {"ties", "lowest action index among Q within 1e-6 of the best"}};
   {
-    auto out = open(base.string() + ".policy.csv");
+    auto out = open_output(base.string() + ".policy.csv");
     out << "state,action\n";
     for (state_index s = 0; s < m.num_states(); ++s) out << task.state_name(s) << ',' << task.action_name(sol.policy[s]) << '\n';
   }
@@ -92,7 +86,7 @@ int run_authors(const task_config& config, const Task& task, const sparse_mdp& m
   std::fprintf(stderr, "[catch] check: P(F f) = %.6g; %zu states, %zu transitions (PRISM's count of the module)\n",
                unsafe.value, chain.states, chain.transitions);
   {
-    auto pm = open(base.string() + ".authors.pm");
+    auto pm = open_output(base.string() + ".authors.pm");
     write_authors_module(pm, task, sol.policy, chain_options);
   }
   nlohmann::json rows = nlohmann::json::array();

@@ -62,12 +62,7 @@ constexpr int exit_undecided = 3;
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw error({.message = "cannot write " + path, .hint = "check that the directory exists and is writable"});
-  out.precision(17);
-  return out;
-}
+using dtplan::cli::open_output;
 
 // ---- policy files ----
 

@@ -38,12 +38,7 @@ struct counterexample_request {
   bool json = false;
 };
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw error({.message = "cannot write " + path, .hint = "check that the directory exists and is writable"});
-  out.precision(17);
-  return out;
-}
+using dtplan::cli::open_output;
 
 int run(const counterexample_request& req) {
   if (req.positional.size() != 3)

@@ -45,12 +45,7 @@ std::string action_name(const sparse_mdp& m, action_index a) {
   return a < names.size() ? names[a] : std::to_string(a);
 }
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw error({.message = "cannot write " + path, .hint = "check that the directory exists and is writable"});
-  out.precision(17);
-  return out;
-}
+using dtplan::cli::open_output;
 
 // JSON numbers cannot be infinite: an absent bound is written as null.
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
@@ -68,6 +63,7 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
                    .found = std::to_string(*req.timeout_s)});
     stop = time_limit{*req.timeout_s};
   }
+  stop = stop | cli::interrupt_stop();
   progress_callback progress;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   if (req.progress)
@@ -102,13 +98,14 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
 
   const real value_initial = start_value(m, std::span<const real>(r.values));
   const real discount = req.discount.value_or(m.discount());
-  if (!req.values_path.empty()) {
+  const bool stopped = r.status == solver_status::interrupted;  // Ctrl-C: report the bounds, write no result file
+  if (!req.values_path.empty() && !stopped) {
     auto out = open_output(req.values_path);
     out << "state,value,action\n";
     for (state_index s = 0; s < m.num_states(); ++s)
       out << state_name(m, s) << ',' << r.values[s] << ',' << action_name(m, r.policy[s]) << '\n';
   }
-  if (!req.policy_path.empty()) {
+  if (!req.policy_path.empty() && !stopped) {
     auto out = open_output(req.policy_path);
     out << "state,action\n";
     for (state_index s = 0; s < m.num_states(); ++s) out << state_name(m, s) << ',' << action_name(m, r.policy[s]) << '\n';
@@ -137,7 +134,8 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
     std::printf("residual %.3g, bound |V - V*| <= %.3g\n", r.residual, r.bound);
     std::printf("value of the start: %.10g\n", value_initial);
   }
-  return cli::ok;
+  if (stopped) std::fprintf(stderr, "dtplan: interrupted: no result file written\n");
+  return stopped ? cli::interrupted_by_signal : cli::ok;
 }
 
 int run(const solve_request& req) {

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const auto& c : commands) c.setup(app);
 
+  dtplan::cli::install_interrupt_handler();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -29,6 +30,9 @@ int main(int argc, char** argv) {
     if (dynamic_cast<const CLI::RequiredError*>(&e) && app.get_subcommands().empty())
       std::fprintf(stderr, "run 'dtplan --help' for the list of subcommands\n");
     return dtplan::cli::bad_input;
+  } catch (const dtplan::cli::interrupted& e) {
+    std::fprintf(stderr, "dtplan: interrupted: %s\n", e.what());
+    return dtplan::cli::interrupted_by_signal;
   } catch (const dtplan::error& e) {
     std::fprintf(stderr, "dtplan: error: %s\n", e.what());
     return dtplan::cli::bad_input;

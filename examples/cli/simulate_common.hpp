@@ -9,6 +9,7 @@
 // 0.02 m) and μ_m = μ · (metres per sample) along the line's direction (a shifted trajectory).
 // --sigma-m / --mu-m override both; /simulator/loop lets the trajectory loop.
 #include <dtplan/core/error.hpp>
+#include <dtplan/io/atomic_file.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/kinematics/icub_arm.hpp>
 #include <dtplan/policy/tabular_policy.hpp>
@@ -142,8 +143,7 @@ inline nlohmann::json simulation_json(const task_simulation_result& r, const tas
 /// Writes the recorded traces; throws `error` when the file cannot be written.
 template <class Task>
 void write_traces(const std::string& path, const task_simulation_result& r, const Task& task) {
-  std::ofstream out(path);
-  if (!out) throw error({.message = "cannot write " + path, .hint = "check that the directory exists and is writable"});
+  atomic_ofstream out(path);  // whole or not at all, at the stream's default precision
   write_trace_csv(out, r.traces, [&](action_index a) { return task.action_name(a); });
 }
 

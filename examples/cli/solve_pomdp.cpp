@@ -81,7 +81,8 @@ int solve_pomdp(const solve_request& req) {
 
   point_based_result r;
   if (algorithm == "sarsop") {
-    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .progress_interval_s = 1.0, .progress = progress},
+    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .stop = cli::interrupt_stop(), .progress_interval_s = 1.0,
+                     .progress = progress},
               solved);
   } else if (algorithm == "pbvi") {
     r = solve(pbvi{.horizon = req.horizon.value_or(0), .precision = precision, .timeout_s = timeout, .progress = progress},
@@ -102,7 +103,8 @@ int solve_pomdp(const solve_request& req) {
     throw error({.message = "unknown POMDP algorithm '" + algorithm + "'", .expected = "one of sarsop, pbvi, qmdp, fib"});
   }
 
-  if (!req.policy_path.empty())
+  const bool stopped = r.status == solver_status::interrupted;  // Ctrl-C: report the bounds, write no result file
+  if (!req.policy_path.empty() && !stopped)
     write_appl_policy(r.policy, std::filesystem::path(req.policy_path),
                       {.model = std::filesystem::path(req.model_path).filename().string()});
 
@@ -143,7 +145,8 @@ int solve_pomdp(const solve_request& req) {
                                         : "");
     std::printf("bounds at the start belief: [%.10g, %.10g], gap %.6g\n", r.lower, r.upper, r.upper - r.lower);
   }
-  return cli::ok;
+  if (stopped) std::fprintf(stderr, "dtplan: interrupted: no result file written\n");
+  return stopped ? cli::interrupted_by_signal : cli::ok;
 }
 
 [[maybe_unused]] const bool hooked = (dtplan::cli::pomdp_solve_hook() = solve_pomdp, true);

@@ -12,6 +12,7 @@ enum class solver_status {
   time_limit,       ///< stopped at the time limit; the result carries the bounds reached
   diverged,         ///< values grew without bound or became non-finite
   infeasible,       ///< the problem as posed has no solution (e.g. a constraint no policy meets)
+  interrupted,      ///< stopped on request (`stop_criteria::cancel`, e.g. Ctrl-C); the result carries the bounds reached
 };
 
 [[nodiscard]] constexpr std::string_view to_string(solver_status s) noexcept {
@@ -22,6 +23,7 @@ enum class solver_status {
     case solver_status::time_limit: return "time_limit";
     case solver_status::diverged: return "diverged";
     case solver_status::infeasible: return "infeasible";
+    case solver_status::interrupted: return "interrupted";
   }
   return "unknown";
 }

@@ -8,6 +8,7 @@
 #include <dtplan/fwd.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <limits>
@@ -30,6 +31,9 @@ struct stop_criteria {
   double seconds = std::numeric_limits<double>::infinity();
   std::size_t iterations = std::numeric_limits<std::size_t>::max();
   real gap = 0.0;  ///< stop once the bound gap is at most this (0: only the solver's own rule)
+  /// Stop once this flag is set (by another thread or a signal handler: an atomic store is
+  /// async-signal-safe); null: never. The solver ends with `interrupted` and the bounds it has.
+  const std::atomic<bool>* cancel = nullptr;
 
   stop_criteria() = default;
   stop_criteria(time_limit t) : seconds(t.seconds) {}            // NOLINT: implicit by design
@@ -41,6 +45,7 @@ struct stop_criteria {
   [[nodiscard]] std::optional<solver_status> reached(std::size_t done_iterations, double elapsed_seconds,
                                                      real current_gap = std::numeric_limits<real>::infinity()) const {
     if (gap > 0.0 && current_gap <= gap) return solver_status::gap_reached;
+    if (cancel && cancel->load(std::memory_order_relaxed)) return solver_status::interrupted;
     if (done_iterations >= iterations) return solver_status::iteration_limit;
     if (elapsed_seconds >= seconds) return solver_status::time_limit;
     return std::nullopt;
@@ -50,6 +55,7 @@ struct stop_criteria {
     a.seconds = std::min(a.seconds, b.seconds);
     a.iterations = std::min(a.iterations, b.iterations);
     a.gap = std::max(a.gap, b.gap);
+    if (!a.cancel) a.cancel = b.cancel;
     return a;
   }
 };
