@@ -220,9 +220,8 @@ const sparse_mdp& mdp_of(const py::handle& model) {
 
 namespace {
 
-template <class M>
-py::tuple row_views(const M& m, sparse_row_view row, py::handle self) {
-  (void)m;
+// A CSR row as (indices, probabilities): read-only views kept alive by the model object `self`.
+py::tuple row_views(sparse_row_view row, py::handle self) {
   return py::make_tuple(view(row.indices(), self), view(row.probabilities(), self));
 }
 
@@ -243,8 +242,8 @@ void def_mdp_part(C& c) {
           "transitions",
           [](py::object self, long long s, long long a) {
             const M& m = self.cast<const M&>();
-            return row_views(m, m.transition(checked_index(s, m.num_states(), "state"),
-                                             checked_index(a, m.num_actions(), "action")),
+            return row_views(m.transition(checked_index(s, m.num_states(), "state"),
+                                          checked_index(a, m.num_actions(), "action")),
                              self);
           },
           py::arg("s"), py::arg("a"),
@@ -314,8 +313,8 @@ void bind_models(py::module_& m) {
           "observations",
           [](py::object self, long long a, long long next) {
             const auto& x = self.cast<const sparse_pomdp&>();
-            return row_views(x, x.observation(checked_index(a, x.num_actions(), "action"),
-                                              checked_index(next, x.num_states(), "next-state")),
+            return row_views(x.observation(checked_index(a, x.num_actions(), "action"),
+                                           checked_index(next, x.num_states(), "next-state")),
                              self);
           },
           py::arg("a"), py::arg("next_state"), "O(. | a, s') as (observations, probabilities), read-only views.")
@@ -341,8 +340,7 @@ void bind_models(py::module_& m) {
           "successors",
           [](py::object self, long long s) {
             const auto& d = self.cast<const dtmc_model&>();
-            const auto row = d.chain.successors(checked_index(s, d.chain.num_states(), "state"));
-            return py::make_tuple(view(row.indices(), self), view(row.probabilities(), self));
+            return row_views(d.chain.successors(checked_index(s, d.chain.num_states(), "state")), self);
           },
           py::arg("s"), "P(s, .) as (next_states, probabilities), read-only views.")
       .def(
