@@ -192,7 +192,8 @@ class CheckResult:
     upper: npt.NDArray[np.float64]
     satisfied: Optional[npt.NDArray[np.bool_]]
 
-def induce(mdp: Union[SparseMdp, SparsePomdp], policy: Any, *, labels: Optional[Mapping[str, _States]] = ...) -> InducedDtmc: ...
+def induce(mdp: Union[SparseMdp, SparsePomdp], policy: Any, *, labels: Optional[Mapping[str, _States]] = ...,
+           name_labels: bool = ...) -> InducedDtmc: ...
 def check(dtmc: _Chain, property: str, *, precision: float = ..., min_precision: Optional[float] = ...,
           exact: bool = ..., max_iterations: Optional[int] = ...) -> CheckResult: ...
 

@@ -75,7 +75,7 @@ struct dtmc_model {
 /// (verify/induced_dtmc.hpp), with the Python model object kept alive beside it.
 struct induced_chain;
 std::shared_ptr<induced_chain> make_induced(py::object model, const sparse_mdp& m, py::object policy,
-                                            py::object labels);
+                                            py::object labels, bool name_labels);
 
 /// A deterministic policy from a 1-D array of actions (or an MDP solution's), or nothing.
 std::optional<deterministic_policy> deterministic_policy_of(const py::handle& policy, std::size_t num_states,

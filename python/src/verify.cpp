@@ -86,12 +86,16 @@ py::array_t<real> dense_policy(const randomised_policy& p, std::size_t num_actio
 
 }  // namespace
 
-std::shared_ptr<induced_chain> make_induced(py::object model, const sparse_mdp& m, py::object policy, py::object labels) {
+std::shared_ptr<induced_chain> make_induced(py::object model, const sparse_mdp& m, py::object policy, py::object labels,
+                                            bool name_labels) {
   auto out = std::make_shared<induced_chain>();
   out->model_ref = model;
   out->model = &m;
   std::vector<state_label> extra;
   std::vector<std::shared_ptr<state_set>> sets;
+  if (name_labels)  // as `dtplan check --model M --policy P`: each named state is a label
+    for (std::size_t s = 0; s < m.metadata().state_names.size(); ++s)
+      extra.push_back({m.metadata().state_names[s], [s](state_index t) { return t == s; }});
   if (!labels.is_none())
     for (auto [name, states] : labels.cast<py::dict>()) {
       const std::string label = py::str(name);
@@ -249,12 +253,16 @@ void bind_verify(py::module_& m) {
       });
 
   m.def(
-      "induce", [](py::object model, py::object policy, py::object labels) { return make_induced(model, mdp_of(model), policy, labels); },
-      py::arg("mdp"), py::arg("policy"), py::kw_only(), py::arg("labels") = py::none(),
+      "induce",
+      [](py::object model, py::object policy, py::object labels, bool name_labels) {
+        return make_induced(model, mdp_of(model), policy, labels, name_labels);
+      },
+      py::arg("mdp"), py::arg("policy"), py::kw_only(), py::arg("labels") = py::none(), py::arg("name_labels") = false,
       "The DTMC `policy` induces on `mdp` (a SparseMdp, or a SparsePomdp's underlying MDP): a view over\n"
       "the model, not a copy. policy: a 1-D array of actions (or an MdpSolution) for a deterministic\n"
       "policy, a (num_states, num_actions) array of probabilities for a randomised one.\n"
-      "labels: {name: bool mask or state indices}; 'init' is added (the start distribution's support).");
+      "labels: {name: bool mask or state indices}; 'init' is added (the start distribution's support);\n"
+      "name_labels=True also makes each named state of the model a label, as `dtplan check --model` does.");
 
   py::class_<check_output, std::shared_ptr<check_output>>(m, "CheckResult",
                                                           "The answer of check(): at the initial distribution and per state.")

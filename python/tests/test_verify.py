@@ -61,7 +61,8 @@ def test_deterministic_policy_from_a_solution(data, cli, tmp_path):
     sol = dtplan.solve(m)
     policy_csv = tmp_path / "p.csv"
     cli.run("solve", data / "grid.mdp", "--policy", policy_csv)
-    chain = dtplan.induce(m, sol, labels=_names_as_labels(m))
+    chain = dtplan.induce(m, sol, name_labels=True)  # the labels dtplan check --model gives
+    assert set(chain.labels) == {"init", *m.state_names}
     assert np.array_equal(chain.policy, sol.policy)
     for prop in ['P=? [ F<=4 "c22" ]', 'P=? [ !"c11" U "c22" ]', 'P>=0.99 [ F "c22" ]']:
         r = dtplan.check(chain, prop)
