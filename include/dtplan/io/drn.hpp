@@ -183,7 +183,8 @@ void write_drn(std::ostream& out, const D& d, std::span<const prism_reward_struc
   if (!model) throw error({.message = "missing @model line", .where = {source}});
   // Refused before allocating: a count the rest of the file cannot hold ("state i" and "action a"
   // lines, at least 8 and 7 bytes each), then the configured limit.
-  if (const std::size_t held = (text.size() - in.offset()) / 15 + 1; num_states > held)
+  // (Small counts go on to the line-by-line checks, whose messages say more.)
+  if (const std::size_t held = (text.size() - in.offset()) / 15 + 1; num_states > held && num_states > (std::size_t{1} << 16))
     throw error({.message = "@nr_states announces more states than the file can hold", .where = {source},
                  .expected = "at most " + std::to_string(held) + " (a state and an action line each)",
                  .found = std::to_string(num_states)});

@@ -299,11 +299,13 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
   if (n == 0 || n > std::uint64_t{std::numeric_limits<state_index>::max()})
     in.fail_at(1, "invalid number of states", "between 1 and 2^32-1", std::to_string(n));
   // Refused before allocating: what no genuine file of this size declares, then the configured limits.
+  // Small counts go on to the line-by-line checks, whose messages say more.
+  constexpr std::uint64_t small = std::uint64_t{1} << 16;
   const std::uint64_t lines_held = text.size() / 6 + 1;  // "i j p\n" is at least 6 bytes
-  if (m > lines_held)
+  if (m > lines_held && m > small)
     in.fail_at(1, "the header announces more transitions than the file can hold",
                "at most " + std::to_string(lines_held) + " (one line of at least 6 bytes each)", std::to_string(m));
-  if (n > m)
+  if (n > m && n > small)
     in.fail_at(1, "the header announces more states than transitions",
                "at most " + std::to_string(m) + " states (each needs an outgoing transition)", std::to_string(n));
   if (n > options.max_states)

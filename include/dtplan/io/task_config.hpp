@@ -460,6 +460,9 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     }
     throw error({.message = "malformed JSON", .where = {.file = file, .line = line, .column = column},
                  .expected = "a JSON object", .found = e.what()});
+  } catch (const io_detail::json::exception& e) {  // e.g. a number past the range of a double
+    throw error({.message = "malformed JSON", .where = {.file = file}, .expected = "numbers within the range of a double",
+                 .found = e.what()});
   }
   task_config c;
   c.source = file;
