@@ -29,11 +29,12 @@ def main():
     m = task.materialise()
     print(f"paper MDP: {m.num_states} states, {m.num_actions} actions, {m.num_transitions} transitions")
     dtplan.solve(m)  # warm-up
-    wall, inner = [], []
+    wall, inner, cpu = [], [], []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        c0, t0 = time.thread_time(), time.perf_counter()
         r = dtplan.solve(m)
         wall.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)  # the solver runs in this thread
         inner.append(r.time_s)
     over = [w - i for w, i in zip(wall, inner)]
     med_wall, med_inner, med_over = statistics.median(wall), statistics.median(inner), statistics.median(over)
@@ -41,8 +42,10 @@ def main():
     print(f"python call  median {med_wall * 1e3:9.3f} ms")
     print(f"C++ solve    median {med_inner * 1e3:9.3f} ms (MdpSolution.time_s)")
     print(f"overhead     median {med_over * 1e6:9.1f} us = {100 * med_over / med_inner:.3f} % of the C++ call")
+    print(f"CPU time of the call median {statistics.median(cpu) * 1e3:.3f} ms (wall above it: other processes' load)")
     result = {"states": m.num_states, "reps": reps, "python_ms": med_wall * 1e3, "cpp_ms": med_inner * 1e3,
-              "overhead_us": med_over * 1e6, "overhead_percent": 100 * med_over / med_inner}
+              "overhead_us": med_over * 1e6, "overhead_percent": 100 * med_over / med_inner,
+              "cpu_ms": statistics.median(cpu) * 1e3}
     if cli:
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "paper.mdp")
