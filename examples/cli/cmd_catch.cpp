@@ -1,11 +1,13 @@
 // dtplan catch CONFIG.json [--out DIR] [--json] [--episodes N] [--seed S] [--agent grid|icub]
 //              [--epsilon E] [--timeout S] [--precision P] [--steps K]
-//              [--repair-iterations N] [--no-repair] [--model-files all|none]
+//              [--repair-iterations N] [--no-repair] [--model-files all|factored|none]
 //
 // The whole pipeline of the paper's Figure 3 for one catch-task configuration, in one process:
 //   generate  the composed task's tables (the Domain Generator), written as NAME.pomdp and
 //             NAME.pomdpx (an MDP with full observability, as the paper's DDL generator did;
-//             --model-files none skips these two, which are ~100 MB for a noisy Figure 6 MDP);
+//             --model-files none skips these two, which are ~100 MB for a noisy Figure 6 MDP),
+//             and NAME.factored.pomdpx, the task factored (problems/catch_factored.hpp: a few MB,
+//             what SARSOP loads in seconds; --model-files factored writes only this one);
 //   solve     MDP: value iteration (ε = 1e-6) -> NAME.policy.csv; POMDP: the SARSOP-like solver
 //             -> NAME.policy (APPL XML), its bounds against time -> NAME.bounds.csv;
 //   check     the DTMC the policy induces: P=? [ F "unsafe" ] (p_collision), P=? [ F "goal" ],
@@ -40,6 +42,7 @@
 #include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/prism.hpp>
 #include <dtplan/model/materialise.hpp>
+#include <dtplan/problems/catch_factored.hpp>
 #include <dtplan/problems/catch_task.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/value_iteration.hpp>
@@ -324,6 +327,11 @@ int run(const catch_request& req) {
     const bool models = req.model_files == "all";
     if (models) stage("generate", "writing " + base.filename().string() + ".pomdp and .pomdpx");
     report["model_files"] = models;
+    if (req.model_files != "none") {
+      stage("generate", "writing " + base.filename().string() + ".factored.pomdpx");
+      write_pomdpx(catch_factored_pomdpx(task), fs::path(base.string() + ".factored.pomdpx"));
+    }
+    report["factored_model_file"] = req.model_files != "none";
     if constexpr (Pomdp<task_type>) {
       report["observations"] = tables.num_observations();
       if (models) {
@@ -389,8 +397,9 @@ const bool registered = dtplan::cli::register_command(
                        "unsafe policy: rounds of the repair loop before constrained synthesis (default 10)");
        cmd->add_flag("--no-repair", r->no_repair, "unsafe policy: report it (exit 1) without repair or synthesis");
        cmd->add_option("--model-files", r->model_files,
-                       "all (default): write NAME.pomdp and NAME.pomdpx; none: skip them (large for noisy MDPs)")
-           ->check(CLI::IsMember({"all", "none"}));
+                       "all (default): write NAME.pomdp, NAME.pomdpx (flat) and NAME.factored.pomdpx; factored: only "
+                       "NAME.factored.pomdpx; none: none of them (the flat ones are large for noisy MDPs)")
+           ->check(CLI::IsMember({"all", "factored", "none"}));
        cmd->add_flag("--json", r->json, "print the report as JSON");
        cmd->callback([r] { dtplan::cli::set_exit_status(run(*r)); });
      }});
