@@ -9,13 +9,16 @@
 // grasp and ball, a table per variable, rewards over the variables they depend on
 // (problems/catch_factored.hpp): kilobytes where the flat file takes tens of MB, and what APPL/SARSOP
 // loads in seconds. The flat form stays the default, so that existing scripts get the same file.
+// Beside a flat model it writes OUT.labels: the task's unsafe, goal and end states as
+// "LABEL: STATE ..." lines (problems/catch_labels.hpp), for dtplan check-policy --labels.
 #include "command.hpp"
 
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/materialise.hpp>
-#include <dtplan/problems/catch_task.hpp>
 #include <dtplan/problems/catch_factored.hpp>
+#include <dtplan/problems/catch_labels.hpp>
+#include <dtplan/problems/catch_task.hpp>
 #if __has_include(<dtplan/io/pomdpx.hpp>)
 #include <dtplan/io/pomdpx.hpp>
 #define DTPLAN_GENERATE_POMDPX 1
@@ -28,6 +31,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <variant>
 
@@ -104,14 +108,20 @@ void run_generate(const generate_options& o) {
     return;
   }
   // The tables: a POMDP for a POMDP configuration, else an MDP.
+  // and the task's labels over the same state indices (a POMDP task's states are its MDP's).
   std::variant<dtplan::sparse_mdp, dtplan::sparse_pomdp> tables;
+  std::ostringstream labels_text;
   if (is_pomdp && ext != ".mdp") {
-    tables = dtplan::with_task(config, [](const auto& task) {
+    tables = dtplan::with_task(config, [&labels_text](const auto& task) {
+      dtplan::write_catch_labels(labels_text, task);
       if constexpr (dtplan::Pomdp<std::decay_t<decltype(task)>>) return dtplan::materialise(task, {.names = true});
       else return dtplan::sparse_pomdp{};  // not reached: the configuration says pomdp
     });
   } else {
-    tables = dtplan::with_task_mdp(config, [](const auto& task) { return dtplan::materialise(task, {.names = true}); });
+    tables = dtplan::with_task_mdp(config, [&labels_text](const auto& task) {
+      dtplan::write_catch_labels(labels_text, task);
+      return dtplan::materialise(task, {.names = true});
+    });
   }
   const double generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -142,10 +152,17 @@ void run_generate(const generate_options& o) {
     else dtplan::write_pomdpx(p, fs::path(o.output));
 #endif
   }
+  const fs::path labels_path = fs::path(o.output).replace_extension(".labels");
+  {
+    auto labels = dtplan::cli::open_output(labels_path);
+    labels << labels_text.str();
+    labels.commit();
+  }
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
 
   if (o.json) {
     nlohmann::json out{{"config", o.config},
+                       {"labels", labels_path.string()},
                        {"name", config.name},
                        {"model", is_pomdp && ext != ".mdp" ? "pomdp" : "mdp"},
                        {"output", o.output},
@@ -162,8 +179,8 @@ void run_generate(const generate_options& o) {
     std::printf("%s: %zu states, %zu actions", config.name.empty() ? o.config.c_str() : config.name.c_str(), states,
                 actions);
     if (observations) std::printf(", %zu observations", observations);
-    std::printf(", %zu transitions; generated in %.3f s, written to %s in %.3f s\n", transitions, generation_s,
-                o.output.c_str(), write_s);
+    std::printf(", %zu transitions; generated in %.3f s, written to %s (labels %s) in %.3f s\n", transitions,
+                generation_s, o.output.c_str(), labels_path.string().c_str(), write_s);
   }
   dtplan::cli::set_exit_status(dtplan::cli::ok);
 }
