@@ -353,7 +353,8 @@ void bind_solvers(py::module_& m) {
       "discount overrides the model's; timeout is a wall-clock limit in seconds.\n"
       "progress: a function called with a ProgressReport at most every progress_interval seconds, with\n"
       "the GIL held; an exception it raises stops the solver and propagates. The solver itself runs\n"
-      "without the GIL.");
+      "without the GIL. Ctrl-C raises KeyboardInterrupt (where `dtplan solve` reports the bounds reached\n"
+      "with the status 'interrupted').");
 
   // ---- beliefs
   py::class_<belief>(m, "Belief", "A sparse distribution over the states of a POMDP.")
