@@ -34,7 +34,11 @@ bool read_or_refused(const std::string& name, const std::string& text) {
     else if (name.starts_with("drn")) (void)parse_drn(text, name);
     else if (name.starts_with("prism_tra")) (void)parse_prism_tra(text, name);
     else if (name.starts_with("appl_policy")) (void)parse_appl_policy(text, name);
-    else if (name.starts_with("pctl")) (void)pctl::parse(text, name);
+    else if (name.starts_with("pctl")) {
+      const pctl::property p = pctl::parse(text, name);
+      const std::string printed = pctl::to_string(p);  // what is printed must parse back to itself
+      if (pctl::to_string(pctl::parse(printed, "printed")) != printed) return false;
+    }
     else return false;
   } catch (const error&) {
   }
@@ -65,4 +69,19 @@ TEST_CASE("task configuration: a number past a double's range is malformed JSON,
     CHECK(m.find("malformed JSON") != std::string::npos);
     CHECK(m.find("range of a double") != std::string::npos);
   }
+}
+
+TEST_CASE("PCTL: the printed form of a deeply nested property parses back (it nested twice as deep before)") {
+  std::string text = "\"a\"";
+  for (int i = 0; i < 200; ++i) text = "\"a\" => " + text;  // 200 right-nested implications
+  const pctl::property p = pctl::parse("P>=0.5 [ F " + text + " ]");
+  const std::string printed = pctl::to_string(p);
+  CHECK(printed.find('(') == std::string::npos);  // right nesting needs no parentheses
+  CHECK(pctl::to_string(pctl::parse(printed)) == printed);
+  // Parentheses stay where the tree needs them.
+  CHECK(pctl::to_string(pctl::parse("(\"a\" => \"b\") => \"c\"")) == "(\"a\" => \"b\") => \"c\"");
+  CHECK(pctl::to_string(pctl::parse("\"a\" & (\"b\" | \"c\")")) == "\"a\" & (\"b\" | \"c\")");
+  CHECK(pctl::to_string(pctl::parse("(\"a\" & \"b\") | \"c\"")) == "\"a\" & \"b\" | \"c\"");
+  CHECK(pctl::to_string(pctl::parse("!(\"a\" | \"b\") & !\"c\"")) == "!(\"a\" | \"b\") & !\"c\"");
+  CHECK(pctl::to_string(pctl::parse("\"a\" | (\"b\" | \"c\")")) == "\"a\" | (\"b\" | \"c\")");
 }

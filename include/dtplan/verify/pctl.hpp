@@ -86,7 +86,7 @@ inline const char* comparison_text(comparison c) {
 
 std::string to_string(const state_formula& f);
 
-/// PRISM syntax, fully parenthesised below the top so that the parse of the printed text is the same tree.
+/// PRISM syntax with the parentheses the parse of the printed text needs to give the same tree.
 inline std::string to_string(const path_formula& p) {
   const std::string bound = p.bound ? "<=" + std::to_string(*p.bound) : "";
   switch (p.op) {
@@ -108,20 +108,45 @@ inline std::string to_string(const reward_formula& r) {
   return "";
 }
 
+namespace detail {
+/// Binding levels of the parser (verify/pctl_parser.hpp): 1 `=>` `<=>` (right-nested), 2 `|`, 3 `&`
+/// (both left-nested), 4 `!` and atoms.
+inline int level(const state_formula& f) {
+  using k = state_formula::kind;
+  switch (f.op) {
+    case k::implication:
+    case k::equivalence: return 1;
+    case k::disjunction: return 2;
+    case k::conjunction: return 3;
+    default: return 4;
+  }
+}
+/// f printed where the parser reads a formula of at least `needed`: parenthesised only when it
+/// binds less tightly, so that the printed text nests no deeper than any text that parses to f.
+inline std::string printed_at(const state_formula& f, int needed) {
+  const std::string text = to_string(f);
+  return level(f) < needed ? "(" + text + ")" : text;
+}
+}  // namespace detail
+
 inline std::string to_string(const state_formula& f) {
   using k = state_formula::kind;
-  auto bin = [&](const char* op) { return "(" + to_string(*f.left) + " " + op + " " + to_string(*f.right) + ")"; };
+  // left-nested operators take their own level on the left, right-nested ones on the right
+  auto bin = [&](const char* op, int own, bool right_nested) {
+    return detail::printed_at(*f.left, right_nested ? own + 1 : own) + " " + op + " " +
+           detail::printed_at(*f.right, right_nested ? own : own + 1);
+  };
   auto bound = [&] {
     return std::string(detail::comparison_text(f.cmp)) + (f.cmp == comparison::query ? "" : detail::number_text(f.bound));
   };
   switch (f.op) {
     case k::constant: return f.value ? "true" : "false";
     case k::label: return "\"" + f.name + "\"";
-    case k::negation: return "!" + to_string(*f.left);
-    case k::conjunction: return bin("&");
-    case k::disjunction: return bin("|");
-    case k::implication: return bin("=>");
-    case k::equivalence: return bin("<=>");
+    case k::negation: return "!" + detail::printed_at(*f.left, 4);
+    case k::conjunction: return bin("&", 3, false);
+    case k::disjunction: return bin("|", 2, false);
+    case k::implication: return bin("=>", 1, true);
+    case k::equivalence: return bin("<=>", 1, true);
     case k::probability: return "P" + bound() + " [ " + to_string(f.path) + " ]";
     case k::reward: {
       std::string r = "R";
