@@ -79,12 +79,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::ofstream open_output(const fs::path& path) {
-  std::ofstream out(path);
-  if (!out) throw error({.message = "cannot write " + path.string(), .hint = "check that --out names a writable directory"});
-  out.precision(17);
-  return out;
-}
+using dtplan::cli::open_output;
 
 void stage(const char* name, const std::string& what) { std::fprintf(stderr, "[catch] %s: %s\n", name, what.c_str()); }
 
@@ -116,6 +111,7 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   auto last = std::chrono::steady_clock::now();
   const mdp_solution sol = solve(
       value_iteration{.epsilon = 1e-6,
+                      .stop = cli::interrupt_stop(),
                       .progress =
                           [&last](const progress_report& r) {
                             if (std::chrono::steady_clock::now() - last < std::chrono::milliseconds(500)) return;
@@ -124,6 +120,9 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
                                          r.elapsed_s, r.residual);
                           }},
       m);
+  if (sol.status == solver_status::interrupted)
+    throw cli::interrupted("the plan stopped after " + std::to_string(sol.iterations) + " sweeps, |V - V*| <= " +
+                           std::to_string(sol.bound) + "; nothing written for this stage");
   report["policy_time_s"] = sol.time_s;
   report["solver"] = {{"algorithm", "value_iteration"}, {"status", std::string(to_string(sol.status))},
                       {"iterations", sol.iterations}, {"bound", cli::number_or_null(sol.bound)}};
@@ -282,7 +281,7 @@ int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& b
   std::fprintf(stderr, "[catch] solve:%s\n", sarsop_progress_header().c_str());
   double printed = -1.0;
   const point_based_result r =
-      solve(sarsop{.precision = req.precision, .timeout_s = req.timeout_s, .progress_interval_s = 0.0,
+      solve(sarsop{.precision = req.precision, .timeout_s = req.timeout_s, .stop = cli::interrupt_stop(), .progress_interval_s = 0.0,
                    .progress =
                        [&bounds, &printed](const progress_report& q) {
                          bounds << q.elapsed_s << ',' << q.iteration << ',' << q.lower << ',' << q.upper << '\n';
@@ -292,6 +291,12 @@ int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& b
                          }
                        }},
             p);
+  if (r.status == solver_status::interrupted) {
+    char bounds_text[96];
+    std::snprintf(bounds_text, sizeof bounds_text, "[%.6g, %.6g]", r.lower, r.upper);
+    throw cli::interrupted("SARSOP stopped after " + std::to_string(r.iterations) + " trials with bounds " + bounds_text +
+                           " at the start belief; no policy written");
+  }
   write_appl_policy(r.policy, fs::path(base.string() + ".policy"));
   report["policy_time_s"] = r.time_s;
   report["solver"] = {{"algorithm", "sarsop"}, {"status", std::string(to_string(r.status))}, {"lower", r.lower},
