@@ -4,6 +4,9 @@
 #include "../cli_support.hpp"
 #include "../support.hpp"
 
+#include <dtplan/io/cassandra.hpp>
+#include <dtplan/io/state_labels.hpp>
+
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
@@ -134,5 +137,61 @@ TEST_CASE("dtplan check-policy: bounds at 9/298, budget, exit statuses, labels-f
   CHECK(message.find(bad.string() + ":3:11") != std::string::npos);
   CHECK(message.find("expected a state name") != std::string::npos);
   CHECK(message.find("found \"lion\"") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("dtplan generate writes the catch task's labels beside the model; check-policy reads them") {
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  const auto configs = dtplan::test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs";
+  const auto dir = scratch_dir();
+  for (const std::string name : {"fig6_pomdp_static", "fig6_pomdp_static_arm"}) {
+    CAPTURE(name);
+    const bool arm = name.ends_with("_arm");
+    const auto config = configs / (name + ".json");
+    const auto model = dir / (name + ".pomdp");
+    REQUIRE(run("generate " + quoted(config) + " " + quoted(model)).status == 0);
+    const auto labels_file = dir / (name + ".labels");
+    REQUIRE(std::filesystem::exists(labels_file));
+    const dtplan::sparse_pomdp m = dtplan::read_pomdp(model);
+    const auto labels = dtplan::read_state_labels(labels_file, m.num_states(), m.metadata().state_names);
+    REQUIRE(labels.size() == 3);
+    CHECK(labels[0].first == "unsafe");
+    CHECK(labels[1].first == "goal");
+    CHECK(labels[2].first == "end");
+    // The paper's static experiment has no arm, so nothing is unsafe; with the arm some cells are.
+    CHECK(labels[0].second.none() == !arm);
+    CHECK(labels[1].second.count() >= 1);
+    // The collision and catch states are absorbing in the written model, under every action.
+    for (std::size_t k = 0; k < 2; ++k)
+      labels[k].second.for_each([&](std::size_t s) {
+        for (dtplan::action_index a = 0; a < m.num_actions(); ++a) {
+          const auto row = m.transition(static_cast<dtplan::state_index>(s), a);
+          CHECK(row.size() == 1);
+          CHECK(row.index(0) == s);
+        }
+        // A catch state's name has the grasp bit set.
+        if (k == 1) CHECK(m.metadata().state_names[s].find("_g1_") != std::string::npos);
+      });
+    // The task's policy (dtplan catch), checked with the written labels: the bounds close at the
+    // default budget and bracket the exact value of its policy graph as a controller.
+    REQUIRE(run("catch " + quoted(config) + " --out " + quoted(dir / name) + " --model-files none").status == 0);
+    const auto policy = dir / name / (name + ".policy");
+    const std::string args = quoted(model) + " " + quoted(policy) + " 'P=? [ F \"unsafe\" ]' --labels " +
+                             quoted(labels_file) + " --json";
+    const auto bounds = nlohmann::json::parse(run("check-policy " + args).out);
+    const auto dot = dir / (name + ".dot");
+    REQUIRE(run("policy-graph " + quoted(model) + " " + quoted(policy) + " --dot " + quoted(dot)).status == 0);
+    const auto exact = nlohmann::json::parse(
+        run("check-policy " + quoted(model) + " " + quoted(dot) + " 'P=? [ F \"unsafe\" ]' --labels " +
+            quoted(labels_file) + " --json")
+            .out);
+    CHECK(exact["complete"] == true);
+    const double lower = bounds["lower"].get<double>(), upper = bounds["upper"].get<double>();
+    CHECK(upper - lower <= 1e-6);
+    CHECK(lower <= exact["upper"].get<double>() + 1e-9);
+    CHECK(upper >= exact["lower"].get<double>() - 1e-9);
+    if (arm) CHECK(lower > 0.0);
+    else CHECK(upper == 0.0);
+  }
   std::filesystem::remove_all(dir);
 }
