@@ -201,13 +201,16 @@ TEST_CASE("catch_factored: the factored POMDPX reads back to the task's material
   }
 }
 
-TEST_CASE("catch_factored: the Figure 6 MDP's factored file is small") {
-  with_task(read_task_config(config_dir() / "fig6_arm_s1.json"), [](const auto& task) {
+TEST_CASE("catch_factored: the Figure 6 MDP's factored file is small and reads back") {
+  // sigma 3: marginals summed from 5 noise offsets, where a sum rounded to 1 + 2^-52 was once written.
+  with_task(read_task_config(config_dir() / "fig6_arm_s3.json"), [](const auto& task) {
     const auto doc = catch_factored_pomdpx(task);
     std::ostringstream text;
     write_pomdpx(doc, text);
     MESSAGE(task.num_states() << " states: " << entries(doc) << " entries, " << text.str().size() << " bytes");
     CHECK(text.str().size() < 16'000'000u);  // the flat .pomdpx is 32 MB
+    const sparse_pomdp flat = parse_pomdpx(text.str(), "fig6_arm_s3.factored.pomdpx");
+    CHECK(flat.num_states() == task.num_states());
   });
 }
 

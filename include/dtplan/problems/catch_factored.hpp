@@ -372,7 +372,11 @@ bool marginals(const L& lay, const D& dist, std::array<std::vector<std::pair<std
     }
   }
   std::size_t product_size = 1;
-  for (std::size_t i = 0; i < nv; ++i) std::sort(out[i].begin(), out[i].end()), product_size *= out[i].size();
+  for (std::size_t i = 0; i < nv; ++i) {
+    std::sort(out[i].begin(), out[i].end());
+    product_size *= out[i].size();
+    for (auto& e : out[i]) e.second = std::min(e.second, 1.0);  // a sum of parts may round to 1 + 2^-52
+  }
   if (count != product_size) return false;
   for (auto [s, p] : dist) {
     if (p == 0.0) continue;
