@@ -126,7 +126,7 @@ void bm_sarsop_file(benchmark::State& state, const sarsop_row& row) {
                        if (p.elapsed_s <= budget / 2) half_gap = p.upper - p.lower;
                      }},
               m);
-    benchmark::DoNotOptimize(r.lower);
+    benchmark::DoNotOptimize(r);  // the whole result: GCC 12 garbles a double member under DoNotOptimize's "+m,r"
   }
   const bool consistent = r.lower <= row.upper + 1e-6 + rounding(row.upper) &&
                           r.upper >= row.lower - 1e-6 - rounding(row.lower);
@@ -157,7 +157,7 @@ void bm_static_ball(benchmark::State& state) {
   point_based_result r;
   for (auto _ : state) {
     r = solve(sarsop{.precision = 1e-3, .timeout_s = 60.0, .cpu_time = true}, m);
-    benchmark::DoNotOptimize(r.lower);
+    benchmark::DoNotOptimize(r);  // the whole result: GCC 12 garbles a double member under DoNotOptimize's "+m,r"
   }
   state.counters["states"] = m.num_states();
   state.counters["observations"] = m.num_observations();

@@ -114,7 +114,7 @@ void bm_constrained_catch(benchmark::State& state) {
   constrained_result r;
   for (auto _ : state) {
     r = solve_constrained(c.mdp, c.unsafe, {.epsilon = 0.01, .method = method});
-    benchmark::DoNotOptimize(r.reward);
+    benchmark::DoNotOptimize(r);  // the whole result: GCC 12 garbles a double member under DoNotOptimize's "+m,r"
   }
   state.counters["states"] = static_cast<double>(c.mdp.num_states());
   state.counters["reward"] = r.reward;
