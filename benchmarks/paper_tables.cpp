@@ -44,6 +44,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -95,6 +96,47 @@ const authors_row authors_rows[] = {
     // The facts file's reading, with the z bump in the domain: not what the authors' checker was given.
     {"authors_bump_arm_s1", "8", NAN},
 };
+
+// SARSOP (pomdpsol) on the factored POMDPX of each configuration, from the summary that
+// benchmarks/sarsop_factored.sh writes (its raw outputs beside it): the like-for-like replacement
+// of the paper's "pi Gen. Time" (APPL on the authors' POMDPX). Returns the rows as JSON.
+nlohmann::json print_sarsop_factored(const fs::path& summary) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::ifstream in(summary);
+  if (!in) {
+    std::printf("\nSARSOP on the factored POMDPX: %s not found (run bash benchmarks/sarsop_factored.sh)\n",
+                summary.string().c_str());
+    return rows;
+  }
+  std::printf("\nSARSOP (APPL pomdpsol, CPU s, target gap 1e-3) on the factored POMDPX beside the paper's pi Gen. Time, "
+              "from %s\n%-22s %6s %8s | %8s %8s %8s %10s %10s %9s | %8s %9s | %10s\n",
+              summary.string().c_str(), "config", "states", "file MB", "load", "solve", "process", "L(b0)", "U(b0)",
+              "end", "dtplan", "dtplan/U", "paper pi");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, '\t');) f.push_back(x);
+    if (f.size() < 18) continue;
+    const std::string& name = f[0];
+    std::string paper_name = name.rfind("authors_", 0) == 0 ? "fig6_" + name.substr(8) : name;
+    double paper = NAN;
+    for (const paper_row& r : paper_rows)
+      if (paper_name == r.file) paper = r.policy_s;
+    const auto num = [](const std::string& x) { return x.empty() || x == "nan" ? NAN : std::stod(x); };
+    std::printf("%-22s %6s %8.2f | %8.2f %8.2f %8.2f %10.6g %10.6g %9s | %8.3f %9.6g | %10.2f\n", name.c_str(), f[1].c_str(),
+                num(f[2]) / 1e6, num(f[5]), num(f[7]), num(f[11]), num(f[8]), num(f[9]), f[10].c_str(), num(f[13]),
+                num(f[15]), paper);
+    rows.push_back({{"config", name}, {"states", num(f[1])}, {"bytes", num(f[2])}, {"sarsop_load_s", num(f[5])},
+                    {"sarsop_solve_s", num(f[7])}, {"sarsop_process_cpu_s", num(f[11])}, {"sarsop_lower", num(f[8])},
+                    {"sarsop_upper", num(f[9])}, {"sarsop_end", f[10]}, {"dtplan_solve_s", num(f[13])},
+                    {"dtplan_lower", num(f[14])}, {"dtplan_upper", num(f[15])}, {"paper_policy_s", paper}});
+  }
+  std::printf("load: SARSOP's parse and setup; solve: its last progress line's time; process: its whole run (GNU time "
+              "user + sys); dtplan: its SARSOP-like solver on the same file (solve, wall clock)\n");
+  return rows;
+}
 
 // Runs the authors' rows; prints their table; fills the JSON and the curve file.
 nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
@@ -210,6 +252,7 @@ int main(int argc, char** argv) {
   std::string agent = "both";
   double pomdp_timeout = 60.0;
   std::vector<fs::path> bounds_models;
+  fs::path sarsop_summary = "benchmarks/results/2026-12-18/sarsop_factored/summary.tsv";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -224,9 +267,10 @@ int main(int argc, char** argv) {
     else if (a == "--agent") agent = value();
     else if (a == "--pomdp-timeout") pomdp_timeout = std::stod(value());
     else if (a == "--bounds-model") bounds_models.emplace_back(value());
+    else if (a == "--sarsop-results") sarsop_summary = value();
     else if (a == "--help" || a == "-h") {
       std::printf("paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub|both] [--pomdp-timeout S] "
-                  "[--bounds-model M.pomdp]...\n");
+                  "[--bounds-model M.pomdp]... [--sarsop-results SUMMARY.tsv]\n");
       return 0;
     } else dir = a;
   }
@@ -458,7 +502,9 @@ int main(int argc, char** argv) {
       }
       std::printf("\n");
     }
+    const nlohmann::json sarsop_rows = print_sarsop_factored(sarsop_summary);
     nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
+                       {"sarsop_factored", sarsop_rows},
                        {"figure7_cross", cross}, {"figure7b", j7b}, {"tradeoff", jt}, {"authors", authors}};
     std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
     for (const fs::path& model : bounds_models) {
