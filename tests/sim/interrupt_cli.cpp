@@ -19,12 +19,15 @@ using dtplan::test::quoted;
 namespace {
 fs::path config_dir() { return dtplan::test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs"; }
 
-/// Runs the tool with `arguments` in the background, sends SIGINT after `seconds`, and returns
-/// "status=N" followed by its standard output.
-std::string interrupted_run(const std::string& arguments, double seconds, const fs::path& stdout_file) {
+/// Runs the tool with `arguments` in the background, sends SIGINT once its standard error shows
+/// `started` (a progress line of the running solver: the signal must find it running, however fast
+/// the machine), and returns "status=N". Standard output goes to `stdout_file`.
+std::string interrupted_run(const std::string& arguments, const std::string& started, const fs::path& stdout_file) {
+  const fs::path err = stdout_file.string() + ".err";
   const std::string script = "( " + dtplan::test::tool().string() + " " + arguments + " > " + quoted(stdout_file) +
-                             " 2>/dev/null & pid=$!; sleep " + std::to_string(seconds) +
-                             "; kill -INT $pid; wait $pid; echo status=$? )";
+                             " 2> " + quoted(err) + " & pid=$!; for i in $(seq 1 1200); do grep -q -e " +
+                             "'" + started + "' " + quoted(err) +
+                             " && break; sleep 0.05; done; kill -INT $pid 2>/dev/null; wait $pid; echo status=$? )";
   return dtplan::test::shell_output(script);
 }
 
@@ -44,8 +47,9 @@ TEST_CASE("dtplan solve: Ctrl-C stops SARSOP with its bounds, exit 130, no polic
   // precision 0 never converges: only the signal (or the 60 s limit) can stop it
   const std::string status =
       interrupted_run("solve " + quoted(dtplan::test::data_dir() / "grid.pomdp") +
-                          " --algorithm sarsop --precision 0 --timeout 60 --json --policy " + quoted(dir / "grid.policy"),
-                      2.0, dir / "out.json");
+                          " --algorithm sarsop --precision 0 --timeout 60 --json --progress --policy " +
+                          quoted(dir / "grid.policy"),
+                      "^ *[1-9][0-9]*[.]", dir / "out.json");  // a progress line at 1 s or later
   CHECK(status.find("status=130") != std::string::npos);
   const auto j = nlohmann::json::parse(text_of(dir / "out.json"));
   CHECK(j["status"] == "interrupted");
@@ -54,7 +58,7 @@ TEST_CASE("dtplan solve: Ctrl-C stops SARSOP with its bounds, exit 130, no polic
   CHECK_FALSE(fs::exists(dir / "grid.policy"));
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
-  CHECK(files == 1);  // out.json only: no temporary left behind
+  CHECK(files == 2);  // out.json and its .err only: no temporary left behind
 }
 
 TEST_CASE("dtplan catch --out DIR: Ctrl-C during the plan leaves no policy and no partial file in DIR") {
@@ -71,7 +75,7 @@ TEST_CASE("dtplan catch --out DIR: Ctrl-C during the plan leaves no policy and n
   std::ofstream(config) << c.dump(1);
   const std::string status = interrupted_run("catch " + quoted(config) + " --out " + quoted(dir) +
                                                  " --precision 0 --timeout 60 --model-files none --json",
-                                             4.0, fs::temp_directory_path() / "dtplan_interrupt_catch.json");
+                                             "\\[catch\\] solve: *[0-9]", fs::temp_directory_path() / "dtplan_interrupt_catch.json");
   CHECK(status.find("status=130") != std::string::npos);
   if (!fs::exists(dir)) return;  // stopped before it made the directory: nothing written either
   for (const auto& e : fs::directory_iterator(dir)) {
