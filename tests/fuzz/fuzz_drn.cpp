@@ -19,7 +19,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::ostringstream written;
   dtplan::write_drn(written, m.dtmc, m.rewards);
   const dtplan::prism_model back = dtplan::parse_drn(written.str(), "written.drn", options);
-  if (back.dtmc.num_states() != m.dtmc.num_states() || back.dtmc.num_transitions() != m.dtmc.num_transitions() ||
+  // The same chain: the same non-zero transitions (the writer leaves out explicit zeros).
+  const auto positive = [](const dtplan::sparse_dtmc& d) {
+    std::size_t n = 0;
+    for (dtplan::state_index s = 0; s < d.num_states(); ++s)
+      for (auto [t, p] : d.successors(s)) n += p > 0.0 ? 1 : 0;
+    return n;
+  };
+  if (back.dtmc.num_states() != m.dtmc.num_states() || positive(back.dtmc) != positive(m.dtmc) ||
       back.rewards.size() != m.rewards.size())
     std::abort();
   return 0;

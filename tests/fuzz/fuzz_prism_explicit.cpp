@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -46,13 +47,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::ostringstream written;
   dtplan::write_prism_tra(written, chain);
   const dtplan::sparse_dtmc back = dtplan::parse_prism_tra(written.str(), "written.tra", options);
-  if (back.num_states() != chain.num_states() || back.num_transitions() != chain.num_transitions()) std::abort();
+  // The same chain: the same non-zero transitions (the writer leaves out explicit zeros, as PRISM does).
+  if (back.num_states() != chain.num_states()) std::abort();
   for (dtplan::state_index s = 0; s < chain.num_states(); ++s) {
-    auto a = chain.successors(s).begin();
-    for (auto [t, p] : back.successors(s)) {
-      if ((*a).index != t || (*a).probability != p) std::abort();  // shortest round-trip decimals: exact
-      ++a;
-    }
+    std::vector<std::pair<dtplan::state_index, dtplan::real>> a, b;
+    for (auto [t, p] : chain.successors(s))
+      if (p > 0.0) a.emplace_back(t, p);
+    for (auto [t, p] : back.successors(s)) b.emplace_back(t, p);
+    if (a != b) std::abort();  // shortest round-trip decimals: exact
   }
   if (files.size() > 1) diagnosed([&] { (void)dtplan::parse_prism_lab(files[1], "fuzz.lab", chain.num_states()); });
   if (files.size() > 2) diagnosed([&] { (void)dtplan::parse_prism_srew(files[2], "fuzz.srew", chain.num_states()); });
