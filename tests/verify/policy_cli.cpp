@@ -140,7 +140,7 @@ TEST_CASE("dtplan check-policy: bounds at 9/298, budget, exit statuses, labels-f
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("dtplan generate writes the catch task's labels beside the model; check-policy reads them") {
+TEST_CASE("dtplan generate writes the catch task's labels beside the model, and check-policy reads them") {
   DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto configs = dtplan::test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs";
   const auto dir = scratch_dir();
