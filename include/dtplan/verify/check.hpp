@@ -274,18 +274,18 @@ class checker {
           v = quantity(f);
           bool straddles = false;
           for (std::size_t s = 0; s < n_ && !straddles; ++s)
-            straddles = compare(v.lo[s], f.cmp, f.bound) != compare(v.hi[s], f.cmp, f.bound);
+            straddles = pctl::satisfies(v.lo[s], f.cmp, f.bound) != pctl::satisfies(v.hi[s], f.cmp, f.bound);
           if (!straddles || precision_ <= options_.min_precision) break;
           precision_ = std::max(precision_ / 1000, options_.min_precision);
         }
         truth out{state_set(n_), state_set(n_)};
         for (std::size_t s = 0; s < n_; ++s) {
-          const bool lo_holds = compare(v.lo[s], f.cmp, f.bound), hi_holds = compare(v.hi[s], f.cmp, f.bound);
+          const bool lo_holds = pctl::satisfies(v.lo[s], f.cmp, f.bound), hi_holds = pctl::satisfies(v.hi[s], f.cmp, f.bound);
           bool holds = lo_holds;
           if (lo_holds != hi_holds) {
             ++undecided_;
             out.unknown.insert(s);
-            holds = compare(midpoint(v.lo[s], v.hi[s]), f.cmp, f.bound);
+            holds = pctl::satisfies(midpoint(v.lo[s], v.hi[s]), f.cmp, f.bound);
           }
           if (holds) out.yes.insert(s);
         }
@@ -311,16 +311,6 @@ class checker {
     }
     out.unknown = proved.complement();
     return out;
-  }
-  static bool compare(real x, pctl::comparison c, real bound) {
-    switch (c) {
-      case pctl::comparison::less: return x < bound;
-      case pctl::comparison::less_equal: return x <= bound;
-      case pctl::comparison::greater: return x > bound;
-      case pctl::comparison::greater_equal: return x >= bound;
-      case pctl::comparison::query: return false;
-    }
-    return false;
   }
 
   // ---- quantities ----

@@ -101,17 +101,6 @@ inline pctl::property probability_query(const pctl::state_formula& top, pctl::pa
   return {f, text};
 }
 
-inline bool compare(real x, pctl::comparison c, real bound) {
-  switch (c) {
-    case pctl::comparison::less: return x < bound;
-    case pctl::comparison::less_equal: return x <= bound;
-    case pctl::comparison::greater: return x > bound;
-    case pctl::comparison::greater_equal: return x >= bound;
-    case pctl::comparison::query: return false;
-  }
-  return false;
-}
-
 /// The truth of a Boolean combination of labels at model state s.
 inline bool holds_at(const pctl::state_formula& f, std::span<const std::pair<std::string, state_set>> labels, state_index s) {
   using k = pctl::state_formula::kind;
@@ -223,9 +212,9 @@ product_options frontier_options(const M& m, const pctl::property& property,
   r.error_bound = (r.upper - r.lower) / 2;
   r.is_query = property.is_query();
   if (!r.is_query) {
-    const bool at_lower = detail::compare(r.lower, top.cmp, top.bound), at_upper = detail::compare(r.upper, top.cmp, top.bound);
+    const bool at_lower = pctl::satisfies(r.lower, top.cmp, top.bound), at_upper = pctl::satisfies(r.upper, top.cmp, top.bound);
     r.undecided = at_lower != at_upper;
-    r.holds = r.undecided ? detail::compare(r.value, top.cmp, top.bound) : at_lower;
+    r.holds = r.undecided ? pctl::satisfies(r.value, top.cmp, top.bound) : at_lower;
   }
   r.status = static_cast<int>(lo.status) > static_cast<int>(hi.status) ? lo.status : hi.status;
   r.product_states = product.states.size();

@@ -55,6 +55,18 @@ struct state_formula {
   std::size_t column = 0;               ///< 1-based column of the first character
 };
 
+/// Whether x ⋈ bound for the comparison of a `P⋈p` / `R⋈r` (false for a query).
+[[nodiscard]] inline bool satisfies(real x, comparison c, real bound) {
+  switch (c) {
+    case comparison::less: return x < bound;
+    case comparison::less_equal: return x <= bound;
+    case comparison::greater: return x > bound;
+    case comparison::greater_equal: return x >= bound;
+    case comparison::query: return false;
+  }
+  return false;
+}
+
 /// A parsed property: its formula and its text.
 struct property {
   formula_ptr formula;
