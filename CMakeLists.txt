@@ -13,6 +13,7 @@ option(DTPLAN_BUILD_EXAMPLES "Build the dtplan examples and command-line tool" $
 option(DTPLAN_BUILD_BENCHMARKS "Build the dtplan Google Benchmark suites" OFF)
 option(DTPLAN_BUILD_PYTHON "Build the Python package (python/: pybind11, numpy)" OFF)
 option(DTPLAN_INSTALL "Generate the install target" ${_dtplan_top})
+option(DTPLAN_WITH_MPI "Build the MPI back end (include/dtplan/distributed/, Open MPI), its tests and the tool's mpirun paths" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -29,6 +30,16 @@ target_include_directories(dtplan INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dtplan INTERFACE Eigen3::Eigen Boost::headers ccd nlohmann_json::nlohmann_json)
+
+# The MPI room (include/dtplan/distributed/, the only headers that include <mpi.h>): header-only over the
+# plain MPI C API; a program that uses it links dtplan::distributed, which brings MPI.
+if(DTPLAN_WITH_MPI)
+  find_package(MPI 3.0 REQUIRED COMPONENTS CXX)
+  add_library(dtplan_distributed INTERFACE)
+  add_library(dtplan::distributed ALIAS dtplan_distributed)
+  target_link_libraries(dtplan_distributed INTERFACE dtplan::dtplan MPI::MPI_CXX)
+  target_compile_definitions(dtplan_distributed INTERFACE DTPLAN_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 if(DTPLAN_INSTALL)
   install(DIRECTORY include/dtplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -39,6 +39,10 @@ foreach(header IN LISTS _headers)
   if(header MATCHES "/detail/")
     continue()
   endif()
+  # The MPI room compiles only where MPI is (DTPLAN_WITH_MPI).
+  if(NOT DTPLAN_WITH_MPI AND (header MATCHES "^dtplan/distributed/" OR header STREQUAL "dtplan/distributed.hpp"))
+    continue()
+  endif()
   string(MAKE_C_IDENTIFIER "${header}" _id)
   set(_tu ${CMAKE_CURRENT_BINARY_DIR}/headers/${_id}.cpp)
   file(CONFIGURE OUTPUT ${_tu} CONTENT "#include <${header}>\n#include <${header}>  // include guard\n")
@@ -48,11 +52,16 @@ list(LENGTH _header_sources _header_count)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/headers/main.cpp CONTENT
   "#include <cstdio>\nint main() { std::puts(\"${_header_count} public headers each compiled alone\"); }\n")
 add_executable(test_headers ${_header_sources} ${CMAKE_CURRENT_BINARY_DIR}/headers/main.cpp)
-target_link_libraries(test_headers PRIVATE dtplan::dtplan)
+target_link_libraries(test_headers PRIVATE dtplan::dtplan $<$<BOOL:${DTPLAN_WITH_MPI}>:dtplan::distributed>)
 target_compile_options(test_headers PRIVATE -O0 -Wall -Wextra)
 add_test(NAME "headers: each public header compiles alone" COMMAND test_headers)
 
 add_subdirectory(package)
+
+# The MPI back end: one test executable (tests/distributed/), each run under mpirun with 1, 2 and 4 ranks.
+if(DTPLAN_WITH_MPI)
+  add_subdirectory(distributed)
+endif()
 
 option(DTPLAN_BUILD_FUZZERS "Build the libFuzzer targets of the file readers (clang only)" OFF)
 if(DTPLAN_BUILD_FUZZERS)

@@ -21,6 +21,7 @@
 // (its name), "init", and the --label / --lab labels. --export BASE writes BASE.tra, BASE.lab,
 // BASE.pm, BASE.drn (and BASE.srew when the chain has state rewards) for PRISM and Storm.
 #include "command.hpp"
+#include "mpi_cli.hpp"
 
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/drn.hpp>
@@ -157,7 +158,10 @@ randomised_policy read_policy(const std::string& path, const sparse_mdp& m) {
 template <class D>
 int report(const check_request& req, const D& chain, const pctl::property& property, const verify_options& options,
            std::size_t transitions, double load_s) {
-  const check_result r = check(chain, property, options);
+  check_result r;
+  cli::mpi_run launcher;  // under mpirun: the distributed checker (mpi_cli.hpp); otherwise inactive
+  if (!launcher.check(chain, property, options, r)) r = check(chain, property, options);
+  if (!launcher.root()) return r.undecided ? exit_undecided : r.is_query || r.holds ? cli::ok : cli::property_violated;
   if (!req.values.empty()) {
     auto out = open_output(req.values);
     out << "state,value,lower,upper\n";
@@ -175,6 +179,7 @@ int report(const check_request& req, const D& chain, const pctl::property& prope
                      {"iterations", r.iterations},
                      {"method", options.method == solution_method::sparse_lu ? "sparse_lu" : "interval_iteration"},
                      {"precision", options.precision}};
+    launcher.add_keys(j);
     if (std::isinf(r.value)) j["infinite"] = true;
     if (!r.is_query) {
       j["holds"] = r.holds;

@@ -12,6 +12,7 @@
 // the file gave them). Exit status 0 whatever the solver's status (it is printed); 2 on bad input.
 #include "command.hpp"
 #include "solve_request.hpp"
+#include "mpi_cli.hpp"
 
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/read_model.hpp>
@@ -76,11 +77,14 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
     };
 
   mdp_solution r;
-  if (algorithm == "vi" || algorithm == "gs")
-    r = solve(value_iteration{.epsilon = epsilon,
-                              .order = algorithm == "vi" ? sweep_order::jacobi : sweep_order::gauss_seidel,
-                              .discount = req.discount, .stop = stop, .progress = progress},
-              m);
+  const value_iteration vi{.epsilon = epsilon,
+                           .order = algorithm == "vi" ? sweep_order::jacobi : sweep_order::gauss_seidel,
+                           .discount = req.discount, .stop = stop, .progress = progress};
+  cli::mpi_run launcher;  // under mpirun: the distributed value iteration (mpi_cli.hpp); otherwise inactive
+  if (launcher.solve(m, algorithm, vi, r)) {
+    if (!launcher.root()) return r.status == solver_status::interrupted ? cli::interrupted_by_signal : cli::ok;
+  } else if (algorithm == "vi" || algorithm == "gs")
+    r = solve(vi, m);
   else if (algorithm == "topological")
     r = solve(topological_value_iteration{.epsilon = epsilon, .discount = req.discount, .stop = stop,
                                           .progress = progress},
@@ -125,6 +129,7 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
                      {"bound", number_or_null(r.bound)},
                      {"time_s", r.time_s},
                      {"value_initial", number_or_null(value_initial)}};
+    launcher.add_keys(j);
     std::cout << j.dump(2) << '\n';
   } else {
     std::printf("%s: %u states, %u actions, %zu transitions, discount %g\n", req.model_path.c_str(), m.num_states(),
