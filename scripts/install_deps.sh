@@ -5,9 +5,11 @@
 # for the plots, which the tests do not need).
 set -euo pipefail
 
+# The third line: Open MPI, for the MPI back end (DTPLAN_WITH_MPI, include/dtplan/distributed/) and its tests.
 # The last line: the Python package (python/, DTPLAN_BUILD_PYTHON) and its pytest suite.
 DTPLAN_PACKAGES=(g++ cmake ninja-build libeigen3-dev libboost-graph-dev doctest-dev libccd-dev
                  nlohmann-json3-dev libbenchmark-dev libcli11-dev
+                 libopenmpi-dev openmpi-bin
                  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-scipy python3-pytest "$@")
 
 missing=()
