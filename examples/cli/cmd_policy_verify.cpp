@@ -1,8 +1,8 @@
 // dtplan policy-graph and dtplan check-policy: verifying a POMDP policy as the agent runs it.
 //
 //   dtplan policy-graph MODEL POLICY [--dot OUT.dot] [--depth D] [--max-beliefs N] [--tolerance T] [--json]
-//   dtplan check-policy MODEL POLICY 'PROPERTY' [--labels FILE] [--budget N] [--merge-tolerance T]
-//                       [--precision E] [--json]
+//   dtplan check-policy MODEL POLICY 'PROPERTY' [--labels FILE] [--budget N] [--max-memory BYTES]
+//                       [--order probable|breadth] [--merge-tolerance T] [--precision E] [--json]
 //
 // MODEL is a POMDP (.pomdp, .pomdpx); POLICY an APPL .policy file (alpha vectors, as pomdpsol and
 // dtplan solve write them) or, for check-policy, a controller in the .dot that policy-graph writes.
@@ -12,14 +12,18 @@
 // --max-beliefs expanded ones stay open (drawn dashed). JSON keys: nodes, edges, depth, merged,
 // open_nodes, complete, time_s.
 //
-// check-policy: sound bounds on P(path) at b0 under the policy itself: the belief chain is explored
-// from b0 until --budget beliefs are expanded (default 100000), and the frontier is read both as
-// missing and as hitting the target (dtplan/verify/check_policy.hpp). With a .dot controller, the
+// check-policy: sound bounds on P(path), or on an expected reward (R=? [ F "label" ], R [ C<=k ],
+// R [ I=k ], with R<=r / R>=r thresholds), at b0 under the policy itself: the belief chain is explored
+// from b0, the likeliest beliefs first (--order breadth: shortest histories first), until --budget
+// beliefs are expanded (default 100000) or the memory estimate reaches --max-memory (bytes, with an
+// optional K, M or G suffix; default none), and the frontier is read at both ends of what it could
+// hide: [0, 1] for a probability, the reward bounds of dtplan/verify/check_policy.hpp for R. With a .dot controller, the
 // product of the model and the controller is checked (exact when no node is open). Labels: each
 // state name of the model is a label of that state; --labels FILE adds lines "LABEL: STATE STATE ..."
 // (names or 0-based indices). JSON keys: lower, upper, value, error_bound, explored_beliefs,
-// frontier_beliefs, product_states, product_transitions, complete, time_s (and holds, undecided for
-// P~p). Exit status as dtplan check: 0 for a query or a bound that holds, 1 when it does not hold,
+// frontier_beliefs, product_states, product_transitions, complete, time_s, memory_bytes (the
+// exploration's estimate), stop (complete, budget or memory), order (and holds, undecided for
+// P~p / R~r); an infinite reward bound is null, with lower_infinite / upper_infinite true. Exit status as dtplan check: 0 for a query or a bound that holds, 1 when it does not hold,
 // 2 on bad input, 3 when the bound lies between lower and upper (undecided; raise --budget).
 #include "command.hpp"
 
@@ -34,6 +38,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -114,7 +119,7 @@ int run_graph(const graph_request& req) {
 // ---- check-policy ----
 
 struct check_policy_request {
-  std::string model, policy, property, labels;
+  std::string model, policy, property, labels, max_memory, order = "probable";
   std::optional<std::size_t> budget;
   double merge_tolerance = 0.0;
   std::optional<double> precision;
@@ -125,6 +130,32 @@ void label_names(const pctl::state_formula& f, std::set<std::string>& out) {
   if (f.op == pctl::state_formula::kind::label) out.insert(f.name);
   for (const auto* g : {f.left.get(), f.right.get(), f.path.left.get(), f.path.right.get(), f.reward.target.get()})
     if (g) label_names(*g, out);
+}
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// "123", "512K", "8M", "16G" (powers of 1024) as bytes.
+std::size_t parse_bytes(const std::string& text) {
+  auto bad = [&] {
+    return error({.message = "invalid --max-memory", .expected = "a positive number of bytes, optionally with K, M or G",
+                  .found = "\"" + text + "\"", .hint = "for example --max-memory 4G"});
+  };
+  std::size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw bad();
+  }
+  std::string suffix = text.substr(used);
+  double scale = 1.0;
+  if (suffix == "K" || suffix == "k") scale = 1024.0;
+  else if (suffix == "M" || suffix == "m") scale = 1024.0 * 1024.0;
+  else if (suffix == "G" || suffix == "g") scale = 1024.0 * 1024.0 * 1024.0;
+  else if (!suffix.empty()) throw bad();
+  const double bytes = x * scale;
+  if (!(bytes >= 1.0) || !(bytes < 1.8e19)) throw bad();
+  return static_cast<std::size_t>(bytes);
 }
 
 int run_check(const check_policy_request& req) {
@@ -150,6 +181,8 @@ int run_check(const check_policy_request& req) {
   if (req.budget) options.budget = *req.budget;
   options.merge_tolerance = req.merge_tolerance;
   if (req.precision) options.verify.precision = *req.precision;
+  if (!req.max_memory.empty()) options.max_memory_bytes = parse_bytes(req.max_memory);
+  options.order = req.order == "breadth" ? exploration_order::breadth_first : exploration_order::most_probable_first;
   policy_check_result r;
   if (req.policy.ends_with(".dot")) {
     r = check_controller(m, read_controller_dot(req.policy), property, labels, options);
@@ -158,10 +191,10 @@ int run_check(const check_policy_request& req) {
   }
   if (req.json) {
     nlohmann::json j{{"property", property.text},
-                     {"lower", r.lower},
-                     {"upper", r.upper},
-                     {"value", r.value},
-                     {"error_bound", r.error_bound},
+                     {"lower", number_or_null(r.lower)},
+                     {"upper", number_or_null(r.upper)},
+                     {"value", number_or_null(r.value)},
+                     {"error_bound", number_or_null(r.error_bound)},
                      {"explored_beliefs", r.explored_beliefs},
                      {"frontier_beliefs", r.frontier_beliefs},
                      {"product_states", r.product_states},
@@ -171,7 +204,12 @@ int run_check(const check_policy_request& req) {
                      {"status", to_string(r.status)},
                      {"exploration_s", r.exploration_s},
                      {"check_s", r.check_s},
-                     {"time_s", r.time_s}};
+                     {"time_s", r.time_s},
+                     {"memory_bytes", r.memory_bytes},
+                     {"stop", to_string(r.stop)},
+                     {"order", to_string(options.order)}};
+    if (std::isinf(r.lower)) j["lower_infinite"] = true;
+    if (std::isinf(r.upper)) j["upper_infinite"] = true;
     if (!r.is_query) {
       j["holds"] = r.holds;
       j["undecided"] = r.undecided;
@@ -180,9 +218,11 @@ int run_check(const check_policy_request& req) {
   } else {
     std::printf("%zu beliefs explored, %zu on the frontier; product chain %zu states, %zu transitions\n",
                 r.explored_beliefs, r.frontier_beliefs, r.product_states, r.product_transitions);
-    std::printf("%s: P in [%.17g, %.17g] (value %.17g, error bound %.3g, %s, %.6f s)\n", property.text.c_str(), r.lower,
-                r.upper, r.value, r.error_bound, r.complete ? "exploration complete" : "frontier bounded by [0, 1]",
-                r.time_s);
+    const char* open = r.is_reward ? "frontier bounded by the model's reward bounds" : "frontier bounded by [0, 1]";
+    const char* why = r.stop == exploration_stop::memory ? " (stopped at the memory cap)" : "";
+    std::printf("%s: %s in [%.17g, %.17g] (value %.17g, error bound %.3g, %s%s, %.6f s)\n", property.text.c_str(),
+                r.is_reward ? "R" : "P", r.lower, r.upper, r.value, r.error_bound,
+                r.complete ? "exploration complete" : open, r.complete ? "" : why, r.time_s);
     if (!r.is_query)
       std::printf("%s: %s\n", property.text.c_str(),
                   r.undecided ? "undecided: the bound lies between the lower and the upper bound"
@@ -213,13 +253,18 @@ const bool registered_graph = dtplan::cli::register_command(
 const bool registered_check = dtplan::cli::register_command(
     {.name = "check-policy", .order = 47, .setup = [](CLI::App& app) {
        auto req = std::make_shared<check_policy_request>();
-       CLI::App* cmd = app.add_subcommand("check-policy", "Sound bounds on P(path) under a POMDP policy itself");
+       CLI::App* cmd = app.add_subcommand("check-policy", "Sound bounds on P(path) or an expected reward under a POMDP policy itself");
        cmd->add_option("MODEL", req->model, "the POMDP (.pomdp, .pomdpx)")->required();
        cmd->add_option("POLICY", req->policy, "an APPL .policy file, or a controller .dot from policy-graph")->required();
-       cmd->add_option("PROPERTY", req->property, "P=? [ F \"label\" ], P<=p [ ... ] (F, U, G, X, bounded or not)")
+       cmd->add_option("PROPERTY", req->property,
+                       "P=? [ F \"label\" ], P<=p [ ... ] (F, U, G, X, bounded or not); R=? [ F \"label\" ], R<=r [ C<=k ], R [ I=k ]")
            ->required();
        cmd->add_option("--labels", req->labels, "labels file: LABEL: STATE STATE ... per line");
        cmd->add_option("--budget", req->budget, "expand at most N beliefs (default 100000)");
+       cmd->add_option("--max-memory", req->max_memory,
+                       "stop exploring when the memory estimate reaches BYTES (K, M, G suffixes; default no cap)");
+       cmd->add_option("--order", req->order, "probable (default: the likeliest beliefs first) or breadth")
+           ->check(CLI::IsMember({"probable", "breadth"}));
        cmd->add_option("--merge-tolerance", req->merge_tolerance,
                        "merge beliefs closer than T (default 0: the chain stays exact)");
        cmd->add_option("--precision", req->precision, "the checker's precision on the product (default 1e-9)");

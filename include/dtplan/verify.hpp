@@ -2,6 +2,7 @@
 /// \file
 /// Module header of verify/: the policy-induced DTMC (a Boost.Graph adapter), PCTL
 /// formulas and their parser, prob0/prob1, and checking with sound error bounds.
+#include <dtplan/verify/belief_exploration.hpp>
 #include <dtplan/verify/check.hpp>
 #include <dtplan/verify/check_policy.hpp>
 #include <dtplan/verify/controller_product.hpp>

@@ -140,6 +140,48 @@ TEST_CASE("dtplan check-policy: bounds at 9/298, budget, exit statuses, labels-f
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("dtplan check-policy: expected-reward bounds, infinite ends as null, the memory cap, the order") {
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  // tiger_cost.pomdp: R=? [ F "unsafe" | "goal" ] = 400/149 under the threshold policy (policy_rewards.cpp).
+  const std::string base = "check-policy " + data("tiger_cost.pomdp") + " " + data("thresholds.policy") + " ";
+  const std::string labels = " --labels " + data("tiger_outcome.labels");
+  const auto all = nlohmann::json::parse(run(base + "'R=? [ F \"unsafe\" | \"goal\" ]'" + labels + " --json").out);
+  CHECK(all["lower"].get<double>() == doctest::Approx(400.0 / 149.0).epsilon(1e-7));
+  CHECK(all["upper"].get<double>() == doctest::Approx(400.0 / 149.0).epsilon(1e-7));
+  CHECK(all["stop"] == "complete");
+  const auto one = nlohmann::json::parse(run(base + "'R=? [ F \"unsafe\" | \"goal\" ]'" + labels + " --budget 1 --json").out);
+  CHECK(one["lower"].get<double>() == doctest::Approx(1.0));
+  CHECK(one["upper"].is_null());
+  CHECK(one["upper_infinite"] == true);
+  CHECK_FALSE(one.contains("lower_infinite"));
+  CHECK(one["stop"] == "budget");
+  CHECK(run(base + "'R<=3 [ F \"unsafe\" | \"goal\" ]'" + labels).status == 0);
+  CHECK(run(base + "'R<=2.5 [ F \"unsafe\" | \"goal\" ]'" + labels).status == 1);
+  CHECK(run(base + "'R<=3 [ F \"unsafe\" | \"goal\" ]'" + labels + " --budget 1").status == 3);
+  CHECK(run(base + "'R=? [ C<=3 ]' --json").status == 0);
+
+  // The memory cap: a cap below one belief still expands b0 and says why it stopped.
+  const auto capped = nlohmann::json::parse(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --max-memory 1 --json").out);
+  CHECK(capped["stop"] == "memory");
+  CHECK(capped["explored_beliefs"] == 1);
+  CHECK(capped["lower"].get<double>() <= eaten_exact);
+  CHECK(capped["upper"].get<double>() >= eaten_exact);
+  CHECK(nlohmann::json::parse(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --max-memory 1G --json").out)["stop"] ==
+        "complete");
+  const auto breadth = nlohmann::json::parse(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --order breadth --json").out);
+  CHECK(breadth["order"] == "breadth_first");
+  CHECK(breadth["lower"].get<double>() == doctest::Approx(eaten_exact).epsilon(1e-8));
+  // Bad input: exit 2 with a message.
+  CHECK(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --max-memory 12X").status == 2);
+  CHECK(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --max-memory -5").status == 2);
+  CHECK(run(base + "'P=? [ F \"unsafe\" ]'" + labels + " --order sideways").status == 2);
+  // Negative rewards and R [ F ]: refused, with the reason.
+  const std::string negative = "check-policy " + data("tiger_outcome.pomdp") + " " + data("thresholds.policy") +
+                               " 'R=? [ F \"unsafe\" ]'" + labels;
+  CHECK(run(negative).status == 2);
+  CHECK(dtplan::test::shell_output(tool().string() + " " + negative).find("non-negative") != std::string::npos);
+}
+
 TEST_CASE("dtplan generate writes the catch task's labels beside the model, and check-policy reads them") {
   DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
   const auto configs = dtplan::test::data_dir() / ".." / ".." / "examples" / "icub_catch" / "configs";

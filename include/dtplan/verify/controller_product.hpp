@@ -11,7 +11,8 @@
 /// and labelled `frontier_label` (unless `frontier_filter` leaves its state out): what happens after it is unknown, so a reachability probability
 /// is bracketed by reading the frontier as never reaching the target (lower) and as reaching it
 /// (upper) (verify/check_policy.hpp). Pairs at open nodes with the same labels are lumped into one
-/// absorbing state (bisimilar), so the frontier costs a few states, not |frontier| × |support|. Rewards: R(s, action(n)) as state rewards (0 at the frontier).
+/// absorbing state (bisimilar), so the frontier costs a few states, not |frontier| × |support| (with
+/// `frontier_per_state`, at most one per model state). Rewards: R(s, action(n)) as state rewards (0 at the frontier).
 ///
 /// Throws when a closed node has no edge for an observation that can occur, naming the node, the
 /// state and the observation, and when the product would exceed `max_states`.
@@ -43,6 +44,9 @@ struct product_options {
   /// knows the quantity is decided at some states (the target cannot be reached from them whatever
   /// the controller does) leaves them out, so the frontier there does not widen the bounds.
   state_set frontier_filter = {};
+  /// One frontier state per model state rather than per class of equally labelled ones: for a
+  /// caller that gives each frontier pair a value depending on its state (reward bounds).
+  bool frontier_per_state = false;
 };
 
 /// One state of the product.
@@ -110,6 +114,7 @@ template <Pomdp M>
     for (std::size_t k = 0; k < labels.size(); ++k)
       if (labels[k].second.contains(s)) signature[k] = '1';
     if (options.frontier_filter.size() == 0 || options.frontier_filter.contains(s)) signature.back() = '1';
+    if (options.frontier_per_state) signature += std::to_string(s);
     const auto it = sinks.find(signature);
     if (it != sinks.end()) return it->second;
     const state_index i = find_or_add(s, n);

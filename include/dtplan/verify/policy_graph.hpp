@@ -99,6 +99,14 @@ inline std::string belief_key(const belief& b, std::size_t vector, real toleranc
   return key;
 }
 
+/// Whether `p` keeps its vectors on slices of the flat states (a solver's mixed-observability
+/// policy, whose best() takes flat beliefs), for policy types that can.
+template <class P>
+bool over_slices(const P& p) {
+  if constexpr (requires { p.slices(); }) return p.slices() != nullptr;
+  else return false;
+}
+
 template <Pomdp M>
 void require_policy_fits(const M& m, const alpha_vector_policy& policy) {
   if (policy.num_states() != m.num_states())
@@ -108,7 +116,7 @@ void require_policy_fits(const M& m, const alpha_vector_policy& policy) {
                  .hint = "use the policy with the model file it was computed for"});
   for (std::size_t k = 0; k < policy.size(); ++k) {
     const auto& alpha = policy.vectors()[k];
-    if (alpha.observed_state != no_observed_state)
+    if (alpha.observed_state != no_observed_state && !over_slices(policy))
       throw error({.message = "alpha vector " + std::to_string(k + 1) + " applies to one observed state (a MOMDP policy)",
                    .expected = "a plain POMDP policy (numObsValue 1)",
                    .hint = "policy graphs are built for plain POMDPs; flatten the model and re-solve it"});
