@@ -26,12 +26,18 @@ foreach(ranks 1 2 4)
   endforeach()
 endforeach()
 
+# A rank that fails while the others wait in a collective ends the whole job (MPI_Abort, exit status 2), never hangs.
+add_test(NAME "distributed: a failure on one of 2 ranks aborts all"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/abort.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:test_distributed>)
+set_tests_properties("distributed: a failure on one of 2 ranks aborts all" PROPERTIES
+  TIMEOUT 120 ENVIRONMENT "${_dtplan_mpi_env}" PROCESSORS 2)
+
 # The tool under mpirun: the same JSON as one process (tests/distributed/cli_mpi.sh).
 if(DTPLAN_BUILD_EXAMPLES)
   foreach(ranks 1 2 4)
     add_test(NAME "distributed: dtplan solve and check on ${ranks} ranks"
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi.sh $<TARGET_FILE:dtplan_cli> ${ranks}
-                     ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/data "${DTPLAN_BENCHMARK_DATA}")
+                     ${MPIEXEC_EXECUTABLE})
     set_tests_properties("distributed: dtplan solve and check on ${ranks} ranks" PROPERTIES
       SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "${_dtplan_mpi_env}" PROCESSORS ${ranks})
   endforeach()

@@ -364,6 +364,15 @@ void mark_skipped() { test_cases_skipped.insert(current_test_case); }
 int main(int argc, char** argv) {
   const dd::environment mpi(&argc, &argv);
   const dd::communicator& comm = world();
+  // `--fail-on-last-rank`: the last rank fails inside run_or_abort while the others wait in a barrier; the job must
+  // end with exit status 2 and the failing rank's message, not hang (registered with ctest by CMakeLists.txt).
+  if (argc > 1 && std::strcmp(argv[1], "--fail-on-last-rank") == 0) {
+    dd::run_or_abort(comm, [&] {
+      if (comm.rank() == comm.size() - 1) throw error("a failure on the last rank only");
+      comm.barrier();
+    });
+    return 0;
+  }
   doctest::Context context(argc, argv);
   if (!comm.root()) context.setOption("out", "/dev/null");  // rank 0 reports; the exit status covers all
   int result = context.run();
