@@ -21,3 +21,9 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(bench_mdp_openmp PRIVATE dtplan::dtplan benchmark::benchmark benchmark::benchmark_main
                                                  OpenMP::OpenMP_CXX)
 endif()
+
+# The MPI back end's scaling runs (benchmarks/distributed/README.md): a plain program run under mpirun.
+if(DTPLAN_WITH_MPI)
+  add_executable(mpi_scaling ${CMAKE_CURRENT_SOURCE_DIR}/distributed/mpi_scaling.cpp)
+  target_link_libraries(mpi_scaling PRIVATE dtplan::distributed)
+endif()
