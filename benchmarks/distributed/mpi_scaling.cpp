@@ -6,6 +6,9 @@
 //                                                   the implicit catch task on a 1 cm grid (51·10·51 cells, grasp flag,
 //                                                   human arm, noise σ in samples, default 0), SAMPLES ball samples:
 //                                                   52,020·SAMPLES states, each rank computing only its own rows
+//   mpirun -np K mpi_scaling solve config CONFIG.json
+//                                                   the catch task a JSON configuration describes (io/task_config.hpp,
+//                                                   e.g. examples/icub_catch/configs/), implicit, rows per rank
 //   mpi_scaling halo catch SAMPLES SIGMA            one process: the halo of every rank of a block partition into
 //                                                   K = 2, 4, ..., 64 blocks, from the task's sparsity pattern
 //   mpi_scaling halo paper SIGMA                    the same for the paper's task (10,584 states)
@@ -16,6 +19,8 @@
 #include "../../tests/solver/generators.hpp"
 
 #include <dtplan/distributed.hpp>
+#include <dtplan/io/task_config.hpp>
+#include <dtplan/problems/catch_task.hpp>
 #include <dtplan/problems/paper_task.hpp>
 
 #include <nlohmann/json.hpp>
@@ -61,6 +66,7 @@ int solve_case(const dd::communicator& comm, const std::string& name, const dd::
   std::vector<double> per_rank{s.time_s, s.comm_s, compute, generate_s};
   comm.allreduce(std::span<double>(per_rank), MPI_MAX);
   const double min_compute = comm.min(compute);
+  const real value_initial = dd::start_value(comm, m.partition(), m.global_initial(), s.values);
   const std::uint64_t local_nnz = m.columns().size();
   const std::uint64_t max_bytes = comm.allreduce(static_cast<std::uint64_t>(block_bytes(m)), MPI_MAX);
   const std::uint64_t max_halo = comm.allreduce(static_cast<std::uint64_t>(m.halo().size()), MPI_MAX);
@@ -75,6 +81,7 @@ int solve_case(const dd::communicator& comm, const std::string& name, const dd::
                            {"sweeps", s.iterations},
                            {"status", std::string(to_string(s.status))},
                            {"bound", s.bound},
+                           {"value_initial", value_initial},
                            {"solve_s", per_rank[0]},
                            {"comm_s", per_rank[1]},
                            {"comm_share", per_rank[0] > 0 ? per_rank[1] / per_rank[0] : 0.0},
@@ -140,6 +147,14 @@ int main(int argc, char** argv) {
       const dd::local_mdp m = dd::generate_mdp(comm, task);
       return solve_case(comm, "catch 1cm samples=" + a[2] + " sigma=" + sigma, m, MPI_Wtime() - t);
     }
+    if (a.size() == 3 && a[0] == "solve" && a[1] == "config") {
+      const task_config c = read_task_config(a[2]);
+      return with_task_mdp(c, [&](const auto& task) {
+        const double t = MPI_Wtime();
+        const dd::local_mdp m = dd::generate_mdp(comm, task);
+        return solve_case(comm, "config " + a[2], m, MPI_Wtime() - t);
+      });
+    }
     if (a.size() == 4 && a[0] == "halo" && a[1] == "catch") {
       if (comm.root()) halo_table("catch 1cm samples=" + a[2] + " sigma=" + a[3], mdp<paper_task>(fine_catch(std::stoul(a[2]), std::stod(a[3]))));
       return 0;
@@ -148,7 +163,7 @@ int main(int argc, char** argv) {
       if (comm.root()) halo_table("paper sigma=" + a[2], mdp<paper_task>(paper_parameters(std::stod(a[2]), true)));
       return 0;
     }
-    std::fputs("usage: mpi_scaling solve random N A S | solve catch SAMPLES [SIGMA] | halo catch SAMPLES SIGMA | halo paper SIGMA\n",
+    std::fputs("usage: mpi_scaling solve random N A S | solve catch SAMPLES [SIGMA] | solve config CONFIG.json | halo catch SAMPLES SIGMA | halo paper SIGMA\n",
                stderr);
     return 2;
   });
