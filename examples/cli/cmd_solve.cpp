@@ -3,7 +3,8 @@
 //   dtplan solve MODEL --mdp [--algorithm vi|gs|topological|pi|mpi] [--epsilon E] [--discount G]
 //                [--timeout S] [--values OUT.csv] [--policy OUT] [--json] [--progress]
 //   dtplan solve MODEL [--algorithm sarsop|pbvi|qmdp|fib] [--precision P] [--timeout S]
-//                [--horizon H] [--policy OUT.policy] [--json]           (a POMDP, without --mdp)
+//                [--horizon H] [--mixed-observability auto|off] [--policy OUT.policy] [--json]
+//                                                                        (a POMDP, without --mdp)
 //
 // An .mdp file is always solved as an MDP; a .pomdp file with --mdp is solved as its underlying MDP
 // (observations ignored). vi: Jacobi value iteration with McQueen bounds; gs: Gauss–Seidel; topological:
@@ -181,7 +182,14 @@ const bool registered = dtplan::cli::register_command(
                        "POMDP: solve the H-step problem (sarsop: on the model unrolled over H steps, whose policy "
                        "--policy writes; pbvi: H backups); also how an undiscounted model without an absorbing goal "
                        "is solved");
+       cmd->add_option("--mixed-observability", req->mixed_observability,
+                       "POMDP, sarsop: auto (default: vectors per slice of the states that observations pin down, "
+                       "e.g. a POMDPX file's fully observed variables) or off (vectors over every state)")
+           ->check(CLI::IsMember({"auto", "off"}));
        cmd->add_option("--timeout", req->timeout_s, "wall-clock limit in seconds");
+       cmd->add_flag("--cpu-time", req->cpu_time,
+                     "POMDP, sarsop: --timeout and time_s count process CPU time, as pomdpsol's do (for side-by-side "
+                     "runs on a loaded machine)");
        cmd->add_option("--values", req->values_path, "write state,value,action rows (MDP)");
        cmd->add_option("--policy", req->policy_path, "write the policy (MDP: state,action rows; POMDP: .policy)");
        cmd->add_flag("--json", req->json, "print a JSON summary");

@@ -81,8 +81,10 @@ int solve_pomdp(const solve_request& req) {
 
   point_based_result r;
   if (algorithm == "sarsop") {
-    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .stop = cli::interrupt_stop(), .progress_interval_s = 1.0,
-                     .progress = progress},
+    r = solve(sarsop{.precision = precision, .timeout_s = timeout, .cpu_time = req.cpu_time, .stop = cli::interrupt_stop(), .progress_interval_s = 1.0,
+                     .progress = progress,
+                     .mixed_observability = req.mixed_observability == "off" ? sarsop::observability::off
+                                                                             : sarsop::observability::automatic},
               solved);
   } else if (algorithm == "pbvi") {
     r = solve(pbvi{.horizon = req.horizon.value_or(0), .precision = precision, .timeout_s = timeout, .progress = progress},
@@ -126,7 +128,8 @@ int solve_pomdp(const solve_request& req) {
                      {"backups", r.backups},
                      {"iterations", r.iterations},
                      {"beliefs", r.beliefs},
-                     {"upper_points", r.upper_points}};
+                     {"upper_points", r.upper_points},
+                     {"slices", r.slices}};
     if (req.horizon) {
       j["horizon"] = *req.horizon;
       if (algorithm == "sarsop") j["unrolled_states"] = solved.num_states();

@@ -32,6 +32,8 @@ struct solve_request {
   bool json = false;                  ///< --json: one JSON summary on stdout instead of text
   bool progress = false;              ///< --progress: progress lines on stderr
   std::optional<std::size_t> horizon; ///< --horizon H: POMDP, solve the H-step problem (sarsop, pbvi)
+  std::string mixed_observability;    ///< --mixed-observability auto|off (sarsop); empty: auto
+  bool cpu_time = false;              ///< --cpu-time: sarsop's --timeout and time_s in process CPU time (as pomdpsol's)
 };
 
 /// The POMDP solver entry point; empty until solve_pomdp.cpp sets it.

@@ -58,8 +58,10 @@ std::optional<policy_graph_result> policy_graph_value(const sparse_pomdp& m, con
   std::vector<node> nodes;
   std::map<std::vector<std::int64_t>, std::size_t> index;
   auto intern = [&](std::vector<real> b) -> std::size_t {
-    std::vector<std::int64_t> key(ns);
-    for (std::size_t s = 0; s < ns; ++s) key[s] = std::llround(b[s] * 1e9);
+    // The support is part of the key: beliefs equal to 1e-9 but for a state of mass below it (a rock
+    // nearly known after many checks) have different (node, state) unknowns.
+    std::vector<std::int64_t> key(2 * ns);
+    for (std::size_t s = 0; s < ns; ++s) key[s] = std::llround(b[s] * 1e9), key[ns + s] = b[s] > 0.0;
     auto [it, fresh] = index.try_emplace(std::move(key), nodes.size());
     if (fresh) nodes.push_back({std::move(b), 0, {}});
     return it->second;

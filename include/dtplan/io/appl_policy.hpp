@@ -42,6 +42,12 @@ struct appl_policy_options {
   bool sparse = false;           ///< `<SparseVector>` entries instead of dense `<Vector>`s
   int precision = 0;             ///< 0: shortest exact decimals; otherwise `%.<precision>g`
   std::uint32_t num_observed_values = 0;  ///< MOMDP: numObsValue; 0: the largest observed value + 1
+  /// For a policy over `state_slices` (the SARSOP-like solver's on a model with mixed
+  /// observability): true writes APPL's MOMDP form, slice = obsValue and vectors over a slice's
+  /// members (right when the slices are a POMDPX file's observed values, as `pomdpx_slices` gives
+  /// them, all of one size: pomdpsim then reads the file beside that model); false writes each
+  /// vector over every state, `off_slice_value()` off its slice (a plain POMDP policy, for a flat model).
+  bool momdp = false;
 };
 
 /// How `parse_appl_policy` reads.
@@ -186,7 +192,58 @@ class appl_policy_reader {
 /// a MOMDP policy (numObsValue = the largest value + 1); all without, a plain POMDP policy
 /// (numObsValue 1, obsValue 0), as pomdpsol writes them.
 inline void write_appl_policy(const alpha_vector_policy& policy, std::ostream& out,
-                              const appl_policy_options& options = {}) {
+                              const appl_policy_options& options = {});
+
+namespace io_detail {
+
+/// A policy over slices as APPL reads it: the MOMDP form (vectors per obsValue over a slice) or flat.
+inline alpha_vector_policy appl_form(const alpha_vector_policy& policy, bool momdp) {
+  const state_slices& slices = *policy.slices();
+  std::vector<alpha_vector> out;
+  if (momdp) {
+    const std::size_t width = slices.members.empty() ? 0 : slices.members[0].size();
+    for (const auto& m : slices.members)
+      if (m.size() != width)
+        throw error({.message = "an APPL MOMDP policy needs slices of one size (the hidden part)",
+                     .expected = std::to_string(width) + " states in every slice", .found = std::to_string(m.size()),
+                     .hint = "write it as a plain policy (appl_policy_options::momdp = false)"});
+    for (const auto& v : policy.vectors()) {
+      if (v.observed_state != no_observed_state) {
+        out.push_back(v);
+        continue;
+      }
+      for (std::uint32_t c = 0; c < slices.num_slices(); ++c) {
+        alpha_vector part{.action = v.action, .values = {}, .observed_state = c};
+        for (state_index s : slices.members[c]) part.values.push_back(v.values[s]);
+        out.push_back(std::move(part));
+      }
+    }
+  } else {
+    for (const auto& v : policy.vectors()) {
+      alpha_vector full{.action = v.action, .values = {}, .observed_state = no_observed_state};
+      if (v.observed_state == no_observed_state) full.values = v.values;
+      else {
+        full.values.assign(slices.num_states(), policy.off_slice_value());
+        for (std::size_t i = 0; i < slices.members[v.observed_state].size(); ++i)
+          full.values[slices.members[v.observed_state][i]] = v.values[i];
+      }
+      out.push_back(std::move(full));
+    }
+  }
+  return alpha_vector_policy(std::move(out));
+}
+
+}  // namespace io_detail
+
+inline void write_appl_policy(const alpha_vector_policy& policy, std::ostream& out,
+                              const appl_policy_options& options) {
+  if (policy.slices()) {
+    auto o = options;
+    if (options.momdp) o.num_observed_values = static_cast<std::uint32_t>(policy.slices()->num_slices());
+    o.momdp = false;
+    write_appl_policy(io_detail::appl_form(policy, options.momdp), out, o);
+    return;
+  }
   std::uint32_t num_obs_values = std::max<std::uint32_t>(1, options.num_observed_values);
   for (const auto& v : policy.vectors())
     if (v.observed_state != no_observed_state) num_obs_values = std::max(num_obs_values, v.observed_state + 1);

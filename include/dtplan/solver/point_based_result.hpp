@@ -23,6 +23,7 @@ struct point_based_result {
   std::size_t backups = 0;     ///< lower-bound backups (one per belief and sweep or trial step)
   std::size_t beliefs = 0;     ///< beliefs sampled (tree nodes expanded, or the PBVI set)
   std::size_t upper_points = 0;  ///< points of the sawtooth upper bound
+  std::size_t slices = 1;        ///< SARSOP: the slices its vectors were kept on (1: over every state)
 
   [[nodiscard]] real gap() const noexcept { return upper - lower; }
 };

@@ -20,6 +20,12 @@
 ///   The children count because their best vectors are what the backups at their parents combine:
 ///   pruning by the expanded beliefs alone stalled the lower bound (aloha.10 at 531.99 where SARSOP
 ///   reaches 535.04); keeping every leaf's best vector too grew Γ and slowed RockSample.
+/// - Mixed observability: when every observation pins down a slice of the states (the values of a
+///   POMDPX file's fully observed variables, found from O alone by `observation_slices`), every
+///   belief after the first step lies in one slice, and a vector backed up there is kept on that
+///   slice only (worth min R / (1 − γ) off it, so still a lower bound everywhere), as are the
+///   sawtooth points: a backup costs the slice's rows, not |S|, and Γ's memory falls by the number
+///   of slices. Beliefs that span slices (b0 may) get vectors over every state.
 /// - Undiscounted models (γ = 1) with an absorbing goal start from the bounds of
 ///   `undiscounted_pomdp.hpp` (blind policies that absorb, FIB iterated down from the MDP's V*);
 ///   the others are refused with the reason (`require_finite_total_reward`).
@@ -32,6 +38,7 @@
 #include <dtplan/core/stop_criteria.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/policy/alpha_vector_policy.hpp>
+#include <dtplan/policy/state_slices.hpp>
 #include <dtplan/solver/belief.hpp>
 #include <dtplan/solver/point_based_backup.hpp>
 #include <dtplan/solver/point_based_result.hpp>
@@ -46,6 +53,7 @@
 #include <ctime>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -78,6 +86,12 @@ struct sarsop {
   double progress_interval_s = 1.0;       ///< seconds between progress reports (stage "sarsop")
   progress_callback progress{};
   bound_options bounds{};                 ///< for the blind, QMDP and FIB initial bounds
+  /// `automatic`: vectors and points per slice when `observation_slices` finds more than one
+  /// (discounted models); `off`: over every state, as on a model without such structure.
+  enum class observability : std::uint8_t { automatic, off } mixed_observability = observability::automatic;
+  /// Slices to use instead of those `automatic` finds (e.g. a POMDPX file's observed values, so
+  /// that slice ids are APPL obsValues); checked against the model (`check_slices`).
+  std::shared_ptr<const state_slices> slices{};
 };
 
 /// A SARSOP-style progress line: time, trials, backups, L, U, gap, #alpha vectors, #beliefs.
@@ -135,6 +149,8 @@ class sarsop_engine {
     }
     auto corners = fib.state_values();
     upper_ = sawtooth_bound(std::move(corners), std::move(fib));
+    setup_slices();
+    for (std::uint32_t k = 0; k < alphas_.size(); ++k) file_alpha(k);
     root_ = node_for(initial_belief(m_));
     prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
     upper_prune_at_ = 256;
@@ -180,7 +196,9 @@ class sarsop_engine {
     out.backups = backups_;
     out.beliefs = expanded_;
     out.upper_points = upper_.num_points();
-    out.policy = alpha_vector_policy(std::move(alphas_));
+    out.policy = sliced() ? alpha_vector_policy(std::move(alphas_), slices_, off_slice_)
+                          : alpha_vector_policy(std::move(alphas_));
+    out.slices = sliced() ? slices_->num_slices() : 1;
     return out;
   }
 
@@ -202,9 +220,13 @@ class sarsop_engine {
     observation_index via_observation = 0;
     std::vector<branch> branches;  ///< per action, once expanded
     real lower = 0.0, upper = 0.0;
+    std::uint32_t slice = no_slice;  ///< the slice holding the belief (no_slice: several, or unsliced)
     std::uint64_t lower_epoch = ~std::uint64_t{0};
-    std::size_t lower_checked = 0;  ///< alphas_[0 .. lower_checked) scanned in this epoch
+    std::uint32_t lower_checked = 0;   ///< vectors of the node's slice scanned in this epoch
+    std::uint32_t global_checked = 0;  ///< vectors over every state scanned in this epoch
     std::uint32_t best_alpha = 0;
+    std::uint32_t best_global = 0;     ///< the best vector over every state (the backup's fallback)
+    real global_lower = 0.0;           ///< its value here
     std::uint32_t lower_action = ~std::uint32_t{0};  ///< the action of the last lower backup here
     std::uint64_t upper_epoch = ~std::uint64_t{0};
     std::size_t upper_checked = 0;  ///< sawtooth points [0 .. upper_checked) folded in this epoch
@@ -250,6 +272,7 @@ class sarsop_engine {
     nodes_.back().parent = parent;
     nodes_.back().via_action = a;
     nodes_.back().via_observation = o;
+    if (sliced()) nodes_.back().slice = slices_->slice_of_support(nodes_.back().b);
     note_materialised(id);
     bucket.push_back(id);
     return id;
@@ -314,30 +337,49 @@ class sarsop_engine {
     node& n = nodes_[id];
     if (n.lower_epoch != epoch_) {
       n.lower_epoch = epoch_;
-      n.lower_checked = 0;
+      n.lower_checked = n.global_checked = 0;
       n.lower = -std::numeric_limits<real>::infinity();
     }
-    if (n.lower_checked < alphas_.size()) (void)belief_of(id);
-    for (std::size_t k = n.lower_checked; k < alphas_.size(); ++k) {
-      const real v = alphas_[k].dot(n.b);
-      if (v > n.lower) n.lower = v, n.best_alpha = static_cast<std::uint32_t>(k);
+    const std::vector<std::uint32_t>* local = n.slice == no_slice ? nullptr : &slice_alphas_[n.slice];
+    const bool stale = n.global_checked < global_alphas_.size() || (local && n.lower_checked < local->size());
+    if (!stale) return n.lower;
+    const belief& b = belief_of(id);
+    real best_global = n.global_checked == 0 ? -std::numeric_limits<real>::infinity() : n.global_lower;
+    for (std::size_t k = n.global_checked; k < global_alphas_.size(); ++k) {
+      const std::uint32_t j = global_alphas_[k];
+      const real v = alphas_[j].dot(b);
+      if (v > best_global) best_global = v, n.best_global = j;
+      if (v > n.lower) n.lower = v, n.best_alpha = j;
     }
-    n.lower_checked = alphas_.size();
+    n.global_checked = static_cast<std::uint32_t>(global_alphas_.size());
+    n.global_lower = best_global;
+    if (local) {
+      const auto& where = slices_->local_of;
+      for (std::size_t k = n.lower_checked; k < local->size(); ++k) {
+        const std::uint32_t j = (*local)[k];
+        const auto& values = alphas_[j].values;
+        real v = 0.0;
+        for (auto [s, p] : b) v += p * values[where[s]];
+        if (v > n.lower) n.lower = v, n.best_alpha = j;
+      }
+      n.lower_checked = static_cast<std::uint32_t>(local->size());
+    }
     return n.lower;
   }
 
   // Points are only appended between epochs, so a cached U(b) folds in the new ones only.
   real upper(std::uint32_t id) {
     node& n = nodes_[id];
-    if (n.upper_epoch != upper_.epoch() || n.upper_checked < upper_.num_points()) (void)belief_of(id);
+    const std::size_t g = group_of(n);
+    if (n.upper_epoch != upper_.epoch() || n.upper_checked < upper_.num_points(g)) (void)belief_of(id);
     if (n.upper_epoch != upper_.epoch()) {
       n.upper = upper_.base_value(n.b);
       n.upper_epoch = upper_.epoch();
       n.upper_checked = 0;
     }
-    if (n.upper_checked < upper_.num_points()) {
-      n.upper = std::min(n.upper, upper_.points_value(n.b, n.upper_checked));
-      n.upper_checked = upper_.num_points();
+    if (n.upper_checked < upper_.num_points(g)) {
+      n.upper = std::min(n.upper, upper_.points_value(n.b, n.upper_checked, g));
+      n.upper_checked = upper_.num_points(g);
     }
     return n.upper;
   }
@@ -464,13 +506,77 @@ class sarsop_engine {
     // α_{a,o}: the best vector at each successor; at impossible observations any vector
     // will do (it weighs only states outside the support), so take the one best at b.
     const auto a = static_cast<action_index>(best_a);
-    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), nodes_[id].best_alpha);
+    // Over slices, the vector best at b may hold values on b's slice only, so the fallback is the
+    // best vector over every state.
+    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), sliced() ? nodes_[id].best_global : nodes_[id].best_alpha);
     for (const auto& c : nodes_[id].branches[best_a].children) {
       (void)lower(c.node);
       alpha_for_obs_[c.observation] = nodes_[c.node].best_alpha;
     }
-    alpha_vector alpha = backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_);
+    alpha_vector alpha = sliced() ? backup_over_slice(a, nodes_[id].slice) : backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_);
     alphas_.push_back(std::move(alpha));
+    file_alpha(static_cast<std::uint32_t>(alphas_.size() - 1));
+  }
+
+  /// α_a over the states of `slice` (every state for no_slice): R(s, a) + γ Σ_s′ T(s′|s,a) Σ_o
+  /// O(o|a,s′) α_{a,o}(s′). An observation's successors lie in one slice, where α_{a,o} holds
+  /// values (or it is over every state), so off_slice_ is a safeguard, never a value used.
+  alpha_vector backup_over_slice(action_index a, std::uint32_t slice) {
+    alpha_vector alpha;
+    alpha.action = a;
+    alpha.observed_state = slice == no_slice ? no_observed_state : slice;
+    const auto& slice_of = slices_->slice_of;
+    const auto& local_of = slices_->local_of;
+    const auto value_at = [&](std::uint32_t k, state_index s2) {
+      const auto& v = alphas_[k];
+      if (v.observed_state == no_observed_state) return v.values[s2];
+      return slice_of[s2] == v.observed_state ? v.values[local_of[s2]] : off_slice_;
+    };
+    const auto entry = [&](state_index s) {
+      real x = 0.0;
+      for (auto [s2, t] : m_.transition(s, a)) {
+        real y = 0.0;
+        for (auto [o, q] : m_.observation(a, s2)) y += q * value_at(alpha_for_obs_[o], s2);
+        x += t * y;
+      }
+      return m_.reward(s, a) + gamma_ * x;
+    };
+    if (slice == no_slice) {
+      alpha.values.resize(m_.num_states());
+      for (state_index s = 0; s < m_.num_states(); ++s) alpha.values[s] = entry(s);
+    } else {
+      const auto& members = slices_->members[slice];
+      alpha.values.resize(members.size());
+      for (std::size_t i = 0; i < members.size(); ++i) alpha.values[i] = entry(members[i]);
+    }
+    return alpha;
+  }
+
+  [[nodiscard]] bool sliced() const noexcept { return slices_ != nullptr; }
+  [[nodiscard]] std::size_t group_of(const node& n) const noexcept { return n.slice == no_slice ? 0 : n.slice + 1; }
+
+  /// Finds (or takes) the slices; keeps them when there is more than one and γ < 1 (off a slice a
+  /// vector is worth min R / (1 − γ), which an undiscounted model does not bound).
+  void setup_slices() {
+    if (opt_.mixed_observability == sarsop::observability::off || !(gamma_ < 1.0)) return;
+    std::shared_ptr<const state_slices> found = opt_.slices;
+    if (found) check_slices(m_, *found);
+    else found = std::make_shared<const state_slices>(observation_slices(m_));
+    if (found->num_slices() < 2) return;
+    slices_ = std::move(found);
+    real r_min = std::numeric_limits<real>::infinity();
+    for (state_index s = 0; s < m_.num_states(); ++s)
+      for (action_index a = 0; a < m_.num_actions(); ++a) r_min = std::min(r_min, m_.reward(s, a));
+    off_slice_ = r_min / (1.0 - gamma_);
+    slice_alphas_.assign(slices_->num_slices(), {});
+    upper_.set_groups(slices_->num_slices() + 1);
+  }
+
+  /// Lists vector k under its slice (or as over every state).
+  void file_alpha(std::uint32_t k) {
+    const auto c = alphas_[k].observed_state;
+    if (c == no_observed_state) global_alphas_.push_back(k);
+    else slice_alphas_[c].push_back(k);
   }
 
   /// Precondition: backup_lower(id) just ran, so qu_ holds Q_U(b, ·) (adding alpha vectors leaves U alone).
@@ -478,7 +584,7 @@ class sarsop_engine {
     real best = -std::numeric_limits<real>::infinity();
     for (std::size_t a = 0; a < m_.num_actions(); ++a) best = std::max(best, qu_[a]);
     if (best < upper(id) - 1e-12 * (1.0 + std::abs(best)))
-      (void)upper_.add(nodes_[id].b, best);
+      (void)upper_.add(nodes_[id].b, best, 1e-12, group_of(nodes_[id]));
   }
 
   /// Keeps the vectors that are best at some expanded belief (and the root's) or, as last computed,
@@ -505,15 +611,16 @@ class sarsop_engine {
       if (nodes_[id].lower_action < nodes_[id].branches.size())
         for (const auto& c : nodes_[id].branches[nodes_[id].lower_action].children) {
           const node& n = nodes_[c.node];
-          if (n.lower_epoch == epoch_ && n.lower_checked > 0) used[n.best_alpha] = 1;
+          if (n.lower_epoch == epoch_ && n.global_checked > 0) used[n.best_alpha] = 1;
         }
       const real l = lower(id);
       const std::uint32_t best = nodes_[id].best_alpha;
       used[best] = 1;
+      used[nodes_[id].best_global] = 1;  // over slices, the backups' fallback: one such vector always stays
       if (!(delta > 0.0)) continue;
       const auto& vb = alphas_[best].values;
       for (std::size_t j = 0; j < k; ++j) {
-        if (used[j]) continue;
+        if (used[j] || alphas_[j].observed_state != alphas_[best].observed_state) continue;
         const real margin = l - alphas_[j].dot(nodes_[id].b);
         if (margin >= 0.5 * delta * ((hi[best] - lo[best]) + (hi[j] - lo[j]))) continue;
         const auto& vj = alphas_[j].values;
@@ -529,6 +636,9 @@ class sarsop_engine {
     for (std::size_t j = 0; j < k; ++j)
       if (used[j]) kept.push_back(std::move(alphas_[j]));
     alphas_ = std::move(kept);
+    global_alphas_.clear();
+    for (auto& list : slice_alphas_) list.clear();
+    for (std::uint32_t j = 0; j < alphas_.size(); ++j) file_alpha(j);
     ++epoch_;
     prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
   }
@@ -538,6 +648,10 @@ class sarsop_engine {
   belief_updater<M> updater_;
   real gamma_;
   std::vector<alpha_vector> alphas_;
+  std::shared_ptr<const state_slices> slices_;      ///< null: vectors over every state
+  real off_slice_ = 0.0;                            ///< a vector's worth off its slice: min R / (1 − γ)
+  std::vector<std::vector<std::uint32_t>> slice_alphas_;  ///< per slice, the vectors kept on it
+  std::vector<std::uint32_t> global_alphas_;        ///< the vectors over every state
   sawtooth_bound upper_;
   std::deque<node> nodes_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;

@@ -7,6 +7,10 @@
 ///   U(b) = min( v_c·b , min_i [ v_c·b + (v_i − v_c·b_i) · min_{s: b_i(s) > 0} b(s)/b_i(s) ] ).
 /// The interpolation needs no LP. An optional Q table (FIB's) adds min(·, max_a Q_a·b),
 /// which is an upper bound too and tighter than v_c·b away from the corners.
+///
+/// Points can be kept in groups (`set_groups`): a point only tightens U at beliefs whose support
+/// holds its own, so a solver whose beliefs each lie in one slice of the states (mixed
+/// observability, `state_slices`) files each point under its slice and asks a belief's own group.
 #include <dtplan/core/sparse_distribution.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/solver/belief.hpp>
@@ -39,7 +43,7 @@ class sawtooth_bound {
 
   /// U(b). Complexity: O(nnz(b) + Σ_i nnz(b_i)), cut short at the first state a point has
   /// and b lacks. Uses a scratch vector: not thread-safe.
-  [[nodiscard]] real value(const belief& b) const { return value_without(b, nullptr); }
+  [[nodiscard]] real value(const belief& b, std::size_t group = 0) const { return value_without(b, group, nullptr); }
 
   /// min(v_c·b, max_a Q_a·b): U(b) before the points.
   [[nodiscard]] real base_value(const belief& b) const {
@@ -51,12 +55,13 @@ class sawtooth_bound {
   /// The minimum over points first .. num_points()−1 of their sawtooth term at b (+∞ for none).
   /// With `base_value`, this lets a caller that caches U(b) fold in only the points added since:
   /// points are only ever appended until `epoch()` changes.
-  [[nodiscard]] real points_value(const belief& b, std::size_t first) const {
+  [[nodiscard]] real points_value(const belief& b, std::size_t first, std::size_t group = 0) const {
     real best = std::numeric_limits<real>::infinity();
-    if (first >= points_.size()) return best;
+    const auto& points = groups_[group];
+    if (first >= points.size()) return best;
     const real base = corner_value(b);
     for (auto [s, p] : b) dense_[s] = p;
-    for (std::size_t i = first; i < points_.size(); ++i) best = std::min(best, term(points_[i], base));
+    for (std::size_t i = first; i < points.size(); ++i) best = std::min(best, term(points[i], base));
     for (auto [s, p] : b) dense_[s] = 0.0;
     return best;
   }
@@ -66,47 +71,66 @@ class sawtooth_bound {
 
   /// Adds (b, v) when it lowers U(b) by more than `margin`; returns whether it did.
   /// A point at a corner acts as a lowered corner value (its term is v_c·b + (v − v_c(s))·b(s)).
-  bool add(belief b, real v, real margin = 1e-12) {
-    if (!(v < value(b) - margin)) return false;
+  bool add(belief b, real v, real margin = 1e-12, std::size_t group = 0) {
+    if (!(v < value(b, group) - margin)) return false;
     const real excess = v - corner_value(b);
     std::vector<real> inverse;
     inverse.reserve(b.size());
     for (auto [s, p] : b) inverse.push_back(1.0 / p);
-    points_.push_back({std::move(b), std::move(inverse), v, excess});
+    groups_[group].push_back({std::move(b), std::move(inverse), v, excess});
+    ++total_;
     return true;
   }
 
   /// Removes points that the others (and the corners) already bound as tightly.
   /// Complexity: O(n · Σ_i nnz(b_i)). U does not rise anywhere by more than `margin`.
   void prune(real margin = 1e-12) {
-    std::vector<unsigned char> removed(points_.size(), 0);
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      removed[i] = 1;
-      if (points_[i].value < value_without(points_[i].b, &removed) - margin) removed[i] = 0;
-    }
-    std::size_t out = 0;
-    for (std::size_t i = 0; i < points_.size(); ++i)
-      if (!removed[i]) {
-        if (out != i) points_[out] = std::move(points_[i]);
-        ++out;
+    bool changed = false;
+    total_ = 0;
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      auto& points = groups_[g];
+      std::vector<unsigned char> removed(points.size(), 0);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        removed[i] = 1;
+        if (points[i].value < value_without(points[i].b, g, &removed) - margin) removed[i] = 0;
       }
-    if (out != points_.size()) ++epoch_;
-    points_.resize(out);
+      std::size_t out = 0;
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (!removed[i]) {
+          if (out != i) points[out] = std::move(points[i]);
+          ++out;
+        }
+      changed = changed || out != points.size();
+      points.resize(out);
+      total_ += out;
+    }
+    if (changed) ++epoch_;
   }
 
-  [[nodiscard]] std::size_t num_points() const noexcept { return points_.size(); }
+  /// Files points under `n` groups (0 .. n−1); call before adding any.
+  void set_groups(std::size_t n) {
+    groups_.assign(std::max<std::size_t>(1, n), {});
+    total_ = 0;
+    ++epoch_;
+  }
+  [[nodiscard]] std::size_t num_groups() const noexcept { return groups_.size(); }
+  /// Points in all groups.
+  [[nodiscard]] std::size_t num_points() const noexcept { return total_; }
+  /// Points in one group: what a cache of `points_value(b, first, group)` counts.
+  [[nodiscard]] std::size_t num_points(std::size_t group) const noexcept { return groups_[group].size(); }
   [[nodiscard]] const std::vector<real>& corner_values() const noexcept { return corner_; }
 
  private:
-  real value_without(const belief& b, const std::vector<unsigned char>* removed) const {
+  real value_without(const belief& b, std::size_t group, const std::vector<unsigned char>* removed) const {
+    const auto& points = groups_[group];
     const real base = corner_value(b);
     real best = base;
     if (informed_) best = std::min(best, informed_->value(b));
-    if (points_.empty()) return best;
+    if (points.empty()) return best;
     for (auto [s, p] : b) dense_[s] = p;
-    for (std::size_t i = 0; i < points_.size(); ++i) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
       if (removed && (*removed)[i]) continue;
-      best = std::min(best, term(points_[i], base));
+      best = std::min(best, term(points[i], base));
     }
     for (auto [s, p] : b) dense_[s] = 0.0;
     return best;
@@ -133,7 +157,8 @@ class sawtooth_bound {
   }
   std::vector<real> corner_;
   std::optional<q_bound> informed_;
-  std::vector<point> points_;
+  std::vector<std::vector<point>> groups_ = std::vector<std::vector<point>>(1);
+  std::size_t total_ = 0;
   mutable std::vector<real> dense_;
   std::uint64_t epoch_ = 0;
 };
