@@ -26,8 +26,8 @@ runs = [json.loads(l) for l in open(f"{out}/scaling.jsonl") if l.strip()]
 halo = [json.loads(l) for l in open(f"{out}/halo.jsonl") if l.strip()]
 
 print("### Strong scaling, 1 -> 2 ranks (this 2-core machine, shared with two other engineers' builds)\n")
-print("| case | states | transitions | sweeps | ranks | solve (best of 3) | all runs | comm share (best run) | halo values per sweep | load before (best run) |")
-print("|---|---:|---:|---:|---:|---:|---|---:|---:|---:|")
+print("| case | states | transitions | sweeps | ranks | solve (best of 3) | all runs | comm share (best run) | sweep CPU per rank (max, best run) | sweep CPU, all ranks | halo values per sweep | load before (best run) |")
+print("|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|")
 by = defaultdict(list)
 for r in runs:
     by[(r["case"], r["ranks"])].append(r)
@@ -37,12 +37,16 @@ for (case, ranks), rs in sorted(by.items()):
     best[(case, ranks)] = b
     allt = ", ".join(f"{r['solve_s']:.2f}" for r in rs)
     print(f"| {case} | {b['states']:,} | {b['transitions']:,} | {b['sweeps']} | {ranks} | {b['solve_s']:.3f} s | {allt} | "
-          f"{100 * b['comm_share']:.1f} % | {b['halo_values']:,} | {b['load_before']} |")
+          f"{100 * b['comm_share']:.1f} % | {b['compute_cpu_s_max']:.3f} s | {b['compute_cpu_s_total']:.3f} s | "
+          f"{b['halo_values']:,} | {b['load_before']} |")
 print()
 for case in sorted({c for c, _ in best}):
     if (case, 1) in best and (case, 2) in best:
         one, two = best[(case, 1)], best[(case, 2)]
-        print(f"- {case}: speed-up {one['solve_s'] / two['solve_s']:.2f}x on 2 ranks; compute per rank "
+        print(f"- {case}: speed-up {one['solve_s'] / two['solve_s']:.2f}x on 2 ranks (wall); sweep CPU of the busiest "
+              f"rank {two['compute_cpu_s_max']:.3f} s against {one['compute_cpu_s_max']:.3f} s on one rank "
+              f"({one['compute_cpu_s_max'] / two['compute_cpu_s_max']:.2f}x: the speed-up on two free cores, communication "
+              f"apart); compute wall per rank "
               f"{two['compute_s_min']:.2f}-{two['compute_s_max']:.2f} s against {one['compute_s_max']:.2f} s on one rank; "
               f"communication {two['comm_s']:.2f} s (halo exchange and reductions, waits for the other rank included)")
 print()
@@ -64,7 +68,7 @@ h_slices = max(h["halo_max_block"] for h in spanning) / slice_states if spanning
 ref = min((r for r in runs if r["ranks"] == 1 and "sigma=1" in r["case"]), key=lambda r: r["solve_s"])
 bytes_per_state = ref["bytes_max_rank"] / ref["owned_max_rank"]
 nnz_per_state = ref["transitions"] / ref["states"]
-ns = ref["ns_per_transition_sweep"]
+ns = 1e9 * ref["compute_cpu_s_max"] / (ref["transitions"] * ref["sweeps"])  # CPU time: the rate without the load
 N, K, mem = 1e9, 64, 24e9
 per_rank = N / K
 # A 5 mm grid over the 1 cm task's box: 101 x 19 x 101 cells, grasp flag: the slice of one ball sample.
@@ -84,7 +88,7 @@ print(f"- the model: a 5 mm grid over the 1 cm task's box (101 x 19 x 101 cells,
       f"ball sample), {samples:.0f} ball samples; a block holds {per_rank / fine_slice:.0f} samples")
 print(f"- halo: {h_slices:.2f} slices per block measured (noisy 1 cm task, blocks of at least two slices) = "
       f"{halo_values / 1e6:.2f} M values, {100 * halo_values / per_rank:.1f} % of a block, {halo_values * 8 / 1e6:.1f} MB per sweep")
-print(f"- compute: {ns:.2f} ns per transition and sweep (measured, one rank): {compute:.2f} s per sweep")
+print(f"- compute: {ns:.2f} ns of CPU per transition and sweep (measured, one rank): {compute:.2f} s per sweep")
 print(f"- communication (assumed {bandwidth / 1e9:.0f} GB/s, {latency * 1e6:.0f} us per message): halo "
       f"{exchange * 1e3:.1f} ms, reduction {reduce * 1e6:.0f} us per sweep: {100 * (exchange + reduce) / (compute + exchange + reduce):.1f} % of a sweep")
 print(f"- sweeps: at most {sweeps} (McQueen's rule, gamma {gamma}, epsilon {eps}, first span <= {span0:.0f}); "

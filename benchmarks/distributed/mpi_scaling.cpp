@@ -63,8 +63,9 @@ int solve_case(const dd::communicator& comm, const std::string& name, const dd::
   comm.barrier();
   const dd::mdp_block_solution s = dd::solve(comm, value_iteration{.epsilon = 1e-6}, m);
   const double compute = s.time_s - s.comm_s;
-  std::vector<double> per_rank{s.time_s, s.comm_s, compute, generate_s};
+  std::vector<double> per_rank{s.time_s, s.comm_s, compute, generate_s, s.compute_cpu_s};
   comm.allreduce(std::span<double>(per_rank), MPI_MAX);
+  const double cpu_total = comm.allreduce(s.compute_cpu_s, MPI_SUM);
   const double min_compute = comm.min(compute);
   const real value_initial = dd::start_value(comm, m.partition(), m.global_initial(), s.values);
   const std::uint64_t local_nnz = m.columns().size();
@@ -89,6 +90,8 @@ int solve_case(const dd::communicator& comm, const std::string& name, const dd::
                            {"compute_s_min", min_compute},
                            {"ns_per_transition_sweep", 1e9 * per_rank[2] * comm.size() /
                                                            (static_cast<double>(m.global_transitions()) * s.iterations)},
+                           {"compute_cpu_s_max", per_rank[4]},
+                           {"compute_cpu_s_total", cpu_total},
                            {"halo_values", s.halo_values},
                            {"halo_max_rank", max_halo},
                            {"owned_max_rank", max_owned},

@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -48,8 +49,16 @@ struct mdp_block_solution {
   solver_status status = solver_status::iteration_limit;
   double time_s = 0.0;
   double comm_s = 0.0;             ///< this rank's seconds in halo exchanges and reductions
+  double compute_cpu_s = 0.0;      ///< this rank's CPU seconds in its sweeps (its own work, whatever the machine's load)
   std::uint64_t halo_values = 0;   ///< values received per sweep, summed over the ranks
 };
+
+/// CPU seconds of the calling thread (CLOCK_THREAD_CPUTIME_ID).
+[[nodiscard]] inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 /// Jacobi value iteration on the ranks of `comm`; `m` is this rank's block. Collective. `cfg.order` must
 /// be Jacobi and the discount below 1; `cfg.initial_values`, when given, is the owned block of V₀.
@@ -83,7 +92,9 @@ struct mdp_block_solution {
   real shift = 0.0;
   while (!status) {
     m.halo().exchange(comm, std::span<real>(values));
+    const double cpu = thread_cpu_seconds();
     const dtplan::detail::sweep_stats st = dtplan::detail::jacobi_sweep(op, values.data(), next.data(), actions.data(), n);
+    out.compute_cpu_s += thread_cpu_seconds() - cpu;
     values.swap(next);
     ++out.iterations;
     const bool nan = std::isnan(st.d_min) || std::isnan(st.d_max);
