@@ -218,7 +218,7 @@ TEST_CASE("factored_pomdpx: an invalid document is refused") {
   factored_pomdpx d;
   d.states = {{"hand", {"c0"}, true}};
   d.observations = {{"obs", {"none"}, false}};
-  d.action = {"action", {"a0"}, false};
+  d.actions = {{.name = "action", .values = {"a0"}}};
   std::ostringstream out;
   d.states[0].values = {"0c"};
   CHECK_THROWS_WITH_AS(write_pomdpx(d, out), doctest::Contains("invalid POMDPX value name"), error);

@@ -21,6 +21,7 @@
 #include <dtplan/fwd.hpp>
 #include <dtplan/io/detail_text.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <filesystem>
 #include <ostream>
@@ -35,12 +36,18 @@ struct pomdpx_variable {
   std::string name;                 ///< state variables: the prefix of name_0 / name_1
   std::vector<std::string> values;  ///< value names (letters, digits, '_', '-', '.'; a letter or '_' first)
   bool observed = false;            ///< state variables only: fullyObs="true"
+  bool numbered = false;            ///< declared by <NumValues> (values s0 s1 …, o0 …, a0 …), written back so
+  std::string prev_name, curr_name; ///< state variables: vnamePrev / vnameCurr when not name_0 / name_1
+
+  [[nodiscard]] std::string prev() const { return prev_name.empty() ? name + "_0" : prev_name; }
+  [[nodiscard]] std::string curr() const { return curr_name.empty() ? name + "_1" : curr_name; }
 };
 
 /// One `<Entry>`: an instance and its numbers.
 struct pomdpx_entry {
   std::vector<std::string> instance;
   std::vector<real> values;
+  std::string keyword;  ///< "uniform" or "identity" in place of the numbers (conditional tables)
 };
 
 /// A `<CondProb>` (of a state or observation variable) or a `<Func>` (a reward).
@@ -50,12 +57,16 @@ struct pomdpx_table {
   std::vector<pomdpx_entry> entries;
 };
 
-/// A factored POMDPX document.
+/// A factored POMDPX document: the factored model as a file states it. `read_factored_pomdpx`
+/// (io/pomdpx.hpp) reads one without enumerating the joint space, `flatten_pomdpx` enumerates it
+/// for a flat solver, and `write_pomdpx` writes it back entry for entry.
 struct factored_pomdpx {
   std::string description;
   real discount = 0.95;
   std::vector<pomdpx_variable> states, observations;
-  pomdpx_variable action;
+  std::vector<pomdpx_variable> actions;  ///< one or more; the joint action is their mixed-radix value
+  /// The declared <RewardVar>s; empty: one per reward table, named by its variable.
+  std::vector<std::string> reward_variables;
   std::vector<pomdpx_table> initial, transitions, observation_tables, rewards;
 };
 
@@ -86,19 +97,36 @@ inline void check_factored_pomdpx(const factored_pomdpx& d) {
         throw error({.message = "invalid POMDPX value name of '" + v.name + "'",
                      .expected = "letters, digits, '_', '-', '.'", .found = "'" + w + "'"});
   };
-  for (const auto& v : d.states) declare(v.name + "_0", "state variable"), declare(v.name + "_1", "state variable"), values(v);
+  for (const auto& v : d.states) declare(v.prev(), "state variable"), declare(v.curr(), "state variable"), values(v);
   for (const auto& v : d.observations) declare(v.name, "observation variable"), values(v);
-  declare(d.action.name, "action variable");
-  values(d.action);
+  for (const auto& v : d.actions) declare(v.name, "action variable"), values(v);
   if (d.states.empty()) throw error({.message = "a POMDPX document without state variables", .expected = "at least one"});
+  if (d.actions.empty()) throw error({.message = "a POMDPX document without an action variable", .expected = "at least one"});
   if (d.observations.empty())
     throw error({.message = "a POMDPX document without observation variables",
-                 .expected = "at least one (a single-valued one when every state variable is observed)"});
+                 .expected = "at least one (a single-valued one when every state variable is observed)",
+                 .hint = "APPL reads no file without an <ObsVar>"});
   if (!(d.discount > 0.0 && d.discount < 1.0 + 1e-15))
     throw error({.message = "invalid discount", .expected = "a value in (0, 1]", .found = format_real(d.discount)});
 }
 
+/// Text as XML character data.
+inline std::string xml_text(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') out += "&amp;";
+    else if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else out += c;
+  }
+  return out;
+}
+
 inline void write_values(std::ostream& out, const pomdpx_variable& v) {
+  if (v.numbered) {
+    out << "<NumValues>" << v.values.size() << "</NumValues>";
+    return;
+  }
   out << "<ValueEnum>";
   for (std::size_t i = 0; i < v.values.size(); ++i) out << (i ? " " : "") << v.values[i];
   out << "</ValueEnum>";
@@ -113,7 +141,7 @@ inline void write_table(std::ostream& out, const pomdpx_table& t, bool condition
   for (const auto& e : t.entries) {
     out << "<Entry><Instance>";
     for (std::size_t i = 0; i < e.instance.size(); ++i) out << (i ? " " : "") << e.instance[i];
-    out << "</Instance><" << tag << '>';
+    out << "</Instance><" << tag << '>' << e.keyword;
     for (std::size_t i = 0; i < e.values.size(); ++i) out << (i ? " " : "") << format_real(e.values[i]);
     out << "</" << tag << "></Entry>\n";
   }
@@ -130,10 +158,11 @@ inline void write_pomdpx(const factored_pomdpx& d, std::ostream& out) {
   out << "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n"
       << "<pomdpx version=\"1.0\" id=\"dtplan\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"pomdpx.xsd\">\n"
-      << "<Description>" << (d.description.empty() ? "written by dtplan" : d.description) << "</Description>\n"
+      << "<Description>" << io_detail::xml_text(d.description.empty() ? "written by dtplan" : d.description)
+      << "</Description>\n"
       << "<Discount>" << io_detail::format_real(d.discount) << "</Discount>\n<Variable>\n";
   for (const auto& v : d.states) {
-    out << "<StateVar vnamePrev=\"" << v.name << "_0\" vnameCurr=\"" << v.name << "_1\" fullyObs=\""
+    out << "<StateVar vnamePrev=\"" << v.prev() << "\" vnameCurr=\"" << v.curr() << "\" fullyObs=\""
         << (v.observed ? "true" : "false") << "\">";
     io_detail::write_values(out, v);
     out << "</StateVar>\n";
@@ -143,10 +172,17 @@ inline void write_pomdpx(const factored_pomdpx& d, std::ostream& out) {
     io_detail::write_values(out, v);
     out << "</ObsVar>\n";
   }
-  out << "<ActionVar vname=\"" << d.action.name << "\">";
-  io_detail::write_values(out, d.action);
-  out << "</ActionVar>\n";
-  for (std::size_t i = 0; i < d.rewards.size(); ++i) out << "<RewardVar vname=\"" << d.rewards[i].variable << "\"/>\n";
+  for (const auto& v : d.actions) {
+    out << "<ActionVar vname=\"" << v.name << "\">";
+    io_detail::write_values(out, v);
+    out << "</ActionVar>\n";
+  }
+  std::vector<std::string> reward_variables = d.reward_variables;
+  if (reward_variables.empty())
+    for (const auto& t : d.rewards)
+      if (std::find(reward_variables.begin(), reward_variables.end(), t.variable) == reward_variables.end())
+        reward_variables.push_back(t.variable);
+  for (const auto& r : reward_variables) out << "<RewardVar vname=\"" << r << "\"/>\n";
   out << "</Variable>\n<InitialStateBelief>\n";
   for (const auto& t : d.initial) io_detail::write_table(out, t, true);
   out << "</InitialStateBelief>\n<StateTransitionFunction>\n";

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// POMDPX (APPL/SARSOP's factored XML format): read into an enumerated `sparse_pomdp`, and write
-/// any explicit model, including the fully observable form of an MDP.
+/// POMDPX (APPL/SARSOP's factored XML format): read as its factored document or into an enumerated
+/// `sparse_pomdp`, and write any explicit model, including the fully observable form of an MDP.
 ///
 /// Reading handles the format as SARSOP's examples use it: state variables (`vnamePrev` /
 /// `vnameCurr`, `fullyObs`), observation, action and reward variables with `ValueEnum` or
@@ -19,6 +19,10 @@
 /// averaged under T, giving R(s, a). Transition tables may depend on actions and previous-state
 /// variables, observation tables on actions and current-state variables.
 ///
+/// Reading is in two steps: the XML becomes a `factored_pomdpx` document (the file's variables,
+/// tables and entries as written; `read_factored_pomdpx` stops here, after checking what they mean,
+/// so a 400 KB RockSample_11_11 stays 400 KB), and `flatten_pomdpx` enumerates it.
+///
 /// The XML is parsed by Boost.PropertyTree's XML reader; errors name the element and what was
 /// wrong. Writing emits one state variable, one observation variable and one action variable with
 /// single-entry tables of the non-zeros (values shortest-exact).
@@ -27,8 +31,10 @@
 #include <dtplan/fwd.hpp>
 #include <dtplan/io/detail_cassandra.hpp>
 #include <dtplan/io/detail_text.hpp>
+#include <dtplan/io/factored_pomdpx.hpp>
 #include <dtplan/model/sparse_mdp.hpp>
 #include <dtplan/model/sparse_pomdp.hpp>
+#include <dtplan/policy/state_slices.hpp>
 
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
@@ -44,6 +50,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -57,7 +64,9 @@ class pomdpx_reader {
 
   pomdpx_reader(std::string file, const cassandra_options& options) : file_(std::move(file)), options_(options) {}
 
-  sparse_pomdp read(std::string_view text) {
+  /// The XML text as a document: elements, names, instances and numbers as written (the syntax is
+  /// checked here, what the names and numbers mean by `compile`).
+  factored_pomdpx document(std::string_view text) {
     ptree doc;
     try {
       std::istringstream in{std::string(text)};
@@ -68,14 +77,39 @@ class pomdpx_reader {
     }
     const ptree* root = doc.get_child_optional("pomdpx").get_ptr();
     if (root == nullptr) fail("<pomdpx>", "no <pomdpx> root element", "a POMDPX document", first_element(doc));
-    read_discount(*root);
-    read_variables(child(*root, "Variable", "<pomdpx>"));
-    read_initial(child(*root, "InitialStateBelief", "<pomdpx>"));
-    read_transitions(child(*root, "StateTransitionFunction", "<pomdpx>"));
-    read_observations(child(*root, "ObsFunction", "<pomdpx>"));
-    if (const auto r = root->get_child_optional("RewardFunction")) read_rewards(*r);
+    factored_pomdpx out;
+    out.description = trimmed(root->get<std::string>("Description", ""));
+    out.discount = read_discount(*root);
+    document_variables(child(*root, "Variable", "<pomdpx>"), out);
+    document_section(child(*root, "InitialStateBelief", "<pomdpx>"), "<InitialStateBelief>", true, out.initial);
+    document_section(child(*root, "StateTransitionFunction", "<pomdpx>"), "<StateTransitionFunction>", true,
+                     out.transitions);
+    document_section(child(*root, "ObsFunction", "<pomdpx>"), "<ObsFunction>", true, out.observation_tables);
+    if (const auto r = root->get_child_optional("RewardFunction"))
+      document_section(*r, "<RewardFunction>", false, out.rewards);
+    return out;
+  }
+
+  /// Checks what the document means (names, values, table shapes, probabilities) and keeps its
+  /// tables for `build`, without enumerating the joint state space.
+  void compile(const factored_pomdpx& d) {
+    discount_ = d.discount;
+    if (!(discount_ > 0.0 && discount_ <= 1.0))
+      fail("<Discount>", "invalid discount", "a value in (0, 1]", format_real(discount_));
+    declare_variables(d);
+    compile_initial(d.initial);
+    compile_transitions(d.transitions);
+    compile_observations(d.observation_tables);
+    compile_rewards(d.rewards);
+  }
+
+  sparse_pomdp read(std::string_view text) {
+    compile(document(text));
     return build();
   }
+
+  /// The enumerated model of the compiled document.
+  sparse_pomdp build() { return flatten(); }
 
  private:
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
@@ -130,7 +164,115 @@ class pomdpx_reader {
     return t.get<std::string>(std::string("<xmlattr>.") + name, "");
   }
 
-  // ---------------------------------------------------------------- variables
+  // ---------------------------------------------------------------- the document (syntax)
+  real read_discount(const ptree& root) {
+    const auto d = root.get_optional<std::string>("Discount");
+    if (!d) {
+      warn("no <Discount>; using discount 1 (undiscounted)");
+      return 1.0;
+    }
+    const real v = number(trimmed(*d), "<Discount>");
+    if (!(v > 0.0 && v <= 1.0)) fail("<Discount>", "invalid discount", "a value in (0, 1]", format_real(v));
+    return v;
+  }
+
+  void document_values(const ptree& t, pomdpx_variable& v, char prefix, const std::string& where) {
+    const auto e = t.get_optional<std::string>("ValueEnum");
+    const auto n = t.get_optional<std::string>("NumValues");
+    if (e && n) fail(where, "both <ValueEnum> and <NumValues>", "one of them");
+    if (e) {
+      v.values = words(*e);
+    } else if (n) {
+      v.numbered = true;
+      const real count = number(trimmed(*n), where + " <NumValues>");
+      if (!(count >= 1 && count <= static_cast<real>(options_.max_entries)) || count != std::floor(count))
+        fail(where + " <NumValues>", "invalid number of values",
+             "a whole number from 1 to " + std::to_string(options_.max_entries), trimmed(*n));
+      for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) v.values.push_back(prefix + std::to_string(i));
+    } else {
+      fail(where, "no values", "<ValueEnum> or <NumValues>");
+    }
+  }
+
+  void document_variables(const ptree& vars, factored_pomdpx& d) {
+    for (const auto& [key, t] : vars) {
+      if (key == "StateVar") {
+        pomdpx_variable v;
+        v.prev_name = attribute(t, "vnamePrev");
+        v.curr_name = attribute(t, "vnameCurr");
+        const std::string where = "<StateVar vnamePrev=\"" + v.prev_name + "\">";
+        const std::string fo = attribute(t, "fullyObs");
+        if (fo != "" && fo != "true" && fo != "false") fail(where, "invalid fullyObs", "'true' or 'false'", "'" + fo + "'");
+        v.observed = fo == "true";
+        document_values(t, v, 's', where);
+        v.name = v.prev_name.size() > 2 && v.prev_name.ends_with("_0") ? v.prev_name.substr(0, v.prev_name.size() - 2)
+                                                                       : v.prev_name;
+        d.states.push_back(std::move(v));
+      } else if (key == "ObsVar" || key == "ActionVar") {
+        pomdpx_variable v;
+        v.name = attribute(t, "vname");
+        const bool obs = key == "ObsVar";
+        document_values(t, v, obs ? 'o' : 'a', "<" + key + " vname=\"" + v.name + "\">");
+        (obs ? d.observations : d.actions).push_back(std::move(v));
+      } else if (key == "RewardVar") {
+        d.reward_variables.push_back(attribute(t, "vname"));
+      } else if (key != "<xmlcomment>" && key != "<xmlattr>") {
+        fail("<Variable>", "unexpected element <" + key + ">", "<StateVar>, <ObsVar>, <ActionVar> or <RewardVar>");
+      }
+    }
+  }
+
+  void document_section(const ptree& section, const std::string& name, bool conditional, std::vector<pomdpx_table>& out) {
+    const char* element = conditional ? "CondProb" : "Func";
+    for (const auto& [key, c] : section) {
+      if (key == "<xmlcomment>" || key == "<xmlattr>") continue;
+      if (key != element) fail(name, "unexpected <" + key + ">", std::string("<") + element + ">");
+      out.push_back(document_table(c, name + " <" + element + ">", conditional));
+    }
+  }
+
+  pomdpx_table document_table(const ptree& t, const std::string& where, bool conditional) {
+    pomdpx_table out;
+    const std::string var_text = trimmed(t.get<std::string>("Var", ""));
+    const auto vars = words(var_text);
+    if (vars.size() != 1)
+      fail(where, vars.empty() ? "no <Var>" : "more than one variable in <Var>", "exactly one variable name",
+           "'" + var_text + "'", vars.size() > 1 ? "dtplan reads one variable per <CondProb>; split the table" : "");
+    out.variable = vars[0];
+    const std::string at = where + " of '" + vars[0] + "'";
+    const auto parents = words(trimmed(t.get<std::string>("Parent", "null")));
+    if (!(parents.size() == 1 && parents[0] == "null")) out.parents = parents;
+    const auto param = t.get_child_optional("Parameter");
+    if (!param) fail(at, "no <Parameter>", "a <Parameter type=\"TBL\">");
+    const std::string type = attribute(*param, "type");
+    if (!type.empty() && type != "TBL")
+      fail(at, "unsupported <Parameter> type", "type=\"TBL\"", "'" + type + "'", "dtplan reads tables (TBL) only");
+    const char* table_name = conditional ? "ProbTable" : "ValueTable";
+    std::size_t k = 0;
+    for (const auto& [key, entry] : *param) {
+      if (key == "<xmlattr>" || key == "<xmlcomment>") continue;
+      ++k;
+      if (key != "Entry") fail(at, "unexpected <" + key + "> in <Parameter>", "<Entry>");
+      const std::string here = at + " <Entry> " + std::to_string(k);
+      pomdpx_entry e;
+      e.instance = words(entry.get<std::string>("Instance", ""));
+      const auto text = entry.get_optional<std::string>(table_name);
+      if (!text) fail(here, std::string("no <") + table_name + ">", std::string("a <") + table_name + "> element");
+      const auto values = words(*text);
+      if (values.size() == 1 && (values[0] == "uniform" || values[0] == "identity")) {
+        if (!conditional) fail(here, "'" + values[0] + "' in a <ValueTable>", "numbers");
+        e.keyword = values[0];
+      } else {
+        e.values.reserve(values.size());
+        for (const auto& w : values) e.values.push_back(number(w, here + " <" + table_name + ">"));
+      }
+      out.entries.push_back(std::move(e));
+    }
+    if (k == 0) fail(at, "no <Entry> in <Parameter>", "one or more entries");
+    return out;
+  }
+
+  // ---------------------------------------------------------------- variables (meaning)
   enum class role : std::uint8_t { action, prev, curr, observation, reward };
   struct variable {
     std::string name;
@@ -144,40 +286,17 @@ class pomdpx_reader {
     std::uint32_t id;  // into states_ (prev/curr), actions_, observations_
   };
 
-  void read_discount(const ptree& root) {
-    const auto d = root.get_optional<std::string>("Discount");
-    if (!d) {
-      discount_ = 1.0;
-      warn("no <Discount>; using discount 1 (undiscounted)");
-      return;
-    }
-    discount_ = number(trimmed(*d), "<Discount>");
-    if (!(discount_ > 0.0 && discount_ <= 1.0))
-      fail("<Discount>", "invalid discount", "a value in (0, 1]", format_real(discount_));
-  }
-
-  void read_values(const ptree& t, variable& v, char prefix, const std::string& where) {
-    const auto e = t.get_optional<std::string>("ValueEnum");
-    const auto n = t.get_optional<std::string>("NumValues");
-    if (e && n) fail(where, "both <ValueEnum> and <NumValues>", "one of them");
-    if (e) {
-      v.values = words(*e);
-    } else if (n) {
-      v.anonymous = true;
-      const real count = number(trimmed(*n), where + " <NumValues>");
-      if (!(count >= 1 && count <= static_cast<real>(options_.max_entries)) || count != std::floor(count))
-        fail(where + " <NumValues>", "invalid number of values",
-             "a whole number from 1 to " + std::to_string(options_.max_entries), trimmed(*n));
-      for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) v.values.push_back(prefix + std::to_string(i));
-    } else {
-      fail(where, "no values", "<ValueEnum> or <NumValues>");
-    }
+  variable declare_values(const pomdpx_variable& d, const std::string& where) {
+    variable v;
+    v.values = d.values;
+    v.anonymous = d.numbered;
     if (v.values.empty()) fail(where, "empty <ValueEnum>", "at least one value");
     for (std::uint32_t i = 0; i < v.values.size(); ++i) {
       const auto& w = v.values[i];
       if (w == "*" || w == "-") fail(where, "value named '" + w + "'", "a name other than '*' and '-'");
       if (!v.index.emplace(w, i).second) fail(where, "duplicate value '" + w + "'", "distinct value names");
     }
+    return v;
   }
 
   void add_name(const std::string& name, var_ref r, const std::string& where) {
@@ -185,37 +304,30 @@ class pomdpx_reader {
     if (!names_.emplace(name, r).second) fail(where, "variable name '" + name + "' used twice", "distinct variable names");
   }
 
-  void read_variables(const ptree& vars) {
-    for (const auto& [key, t] : vars) {
-      if (key == "StateVar") {
-        variable v;
-        const std::string where = "<StateVar vnamePrev=\"" + attribute(t, "vnamePrev") + "\">";
-        const std::string fo = attribute(t, "fullyObs");
-        if (fo != "" && fo != "true" && fo != "false") fail(where, "invalid fullyObs", "'true' or 'false'", "'" + fo + "'");
-        v.fully_observed = fo == "true";
-        read_values(t, v, 's', where);
-        const auto id = static_cast<std::uint32_t>(states_.size());
-        add_name(attribute(t, "vnamePrev"), {role::prev, id}, where);
-        add_name(attribute(t, "vnameCurr"), {role::curr, id}, where);
-        v.name = attribute(t, "vnamePrev");
-        curr_names_.push_back(attribute(t, "vnameCurr"));
-        states_.push_back(std::move(v));
-      } else if (key == "ObsVar" || key == "ActionVar") {
-        variable v;
-        v.name = attribute(t, "vname");
-        const bool obs = key == "ObsVar";
-        const std::string where = "<" + key + " vname=\"" + v.name + "\">";
-        read_values(t, v, obs ? 'o' : 'a', where);
-        auto& list = obs ? observations_ : actions_;
-        add_name(v.name, {obs ? role::observation : role::action, static_cast<std::uint32_t>(list.size())}, where);
-        list.push_back(std::move(v));
-      } else if (key == "RewardVar") {
-        const std::string name = attribute(t, "vname");
-        add_name(name, {role::reward, 0}, "<RewardVar>");
-      } else if (key != "<xmlcomment>" && key != "<xmlattr>") {
-        fail("<Variable>", "unexpected element <" + key + ">", "<StateVar>, <ObsVar>, <ActionVar> or <RewardVar>");
+  void declare_variables(const factored_pomdpx& d) {
+    for (const auto& sv : d.states) {
+      const std::string where = "<StateVar vnamePrev=\"" + sv.prev() + "\">";
+      variable v = declare_values(sv, where);
+      v.fully_observed = sv.observed;
+      v.name = sv.prev();
+      const auto id = static_cast<std::uint32_t>(states_.size());
+      add_name(sv.prev(), {role::prev, id}, where);
+      add_name(sv.curr(), {role::curr, id}, where);
+      curr_names_.push_back(sv.curr());
+      states_.push_back(std::move(v));
+    }
+    for (const auto& [list, key, kind] : {std::tuple{&d.observations, "ObsVar", role::observation},
+                                          std::tuple{&d.actions, "ActionVar", role::action}}) {
+      auto& into = kind == role::observation ? observations_ : actions_;
+      for (const auto& dv : *list) {
+        const std::string where = std::string("<") + key + " vname=\"" + dv.name + "\">";
+        variable v = declare_values(dv, where);
+        v.name = dv.name;
+        add_name(v.name, {kind, static_cast<std::uint32_t>(into.size())}, where);
+        into.push_back(std::move(v));
       }
     }
+    for (const auto& r : d.reward_variables) add_name(r, {role::reward, 0}, "<RewardVar>");
     if (states_.empty()) fail("<Variable>", "no <StateVar>", "at least one state variable");
     if (actions_.empty()) fail("<Variable>", "no <ActionVar>", "an action variable");
     num_states_ = joint_size(states_, "state");
@@ -245,7 +357,7 @@ class pomdpx_reader {
     }
   }
 
-  // ---------------------------------------------------------------- tables
+  // ---------------------------------------------------------------- tables (meaning)
   /// A table over (parents..., [variable]), later entries overriding earlier ones. A `Func` is dense
   /// over its parents' joint values (`values`); a `CondProb` holds, per joint parent value (row-major),
   /// the sparse distribution of its variable (`rows`), so a flat 10^4-state table stays small.
@@ -259,33 +371,25 @@ class pomdpx_reader {
     std::string where;
   };
 
-  table read_table(const ptree& t, const std::string& where, bool conditional) {
+  table compile_table(const pomdpx_table& t, const std::string& where, bool conditional) {
     table out;
-    const std::string var_text = trimmed(t.get<std::string>("Var", ""));
-    const auto vars = words(var_text);
-    if (vars.size() != 1)
-      fail(where, vars.empty() ? "no <Var>" : "more than one variable in <Var>", "exactly one variable name",
-           "'" + var_text + "'", vars.size() > 1 ? "dtplan reads one variable per <CondProb>; split the table" : "");
-    const auto it = names_.find(vars[0]);
-    if (it == names_.end()) fail(where, "unknown variable '" + vars[0] + "' in <Var>", "a variable declared in <Variable>");
+    const auto it = names_.find(t.variable);
+    if (it == names_.end()) fail(where, "unknown variable '" + t.variable + "' in <Var>", "a variable declared in <Variable>");
     var_ = it->second;
-    out.where = where + " of '" + vars[0] + "'";
+    out.where = where + " of '" + t.variable + "'";
     const std::string& at = out.where;
-    const std::string parent_text = trimmed(t.get<std::string>("Parent", "null"));
-    const auto parents = words(parent_text);
-    if (!(parents.size() == 1 && parents[0] == "null"))
-      for (const auto& p : parents) {
-        const auto pit = names_.find(p);
-        if (pit == names_.end()) fail(at, "unknown parent variable '" + p + "'", "a variable declared in <Variable>");
-        if (pit->second.kind == role::reward) fail(at, "a reward variable as a parent", "state, action or observation variables");
-        out.dims.push_back(pit->second);
-        out.dim_names.push_back(p);
-      }
+    for (const auto& p : t.parents) {
+      const auto pit = names_.find(p);
+      if (pit == names_.end()) fail(at, "unknown parent variable '" + p + "'", "a variable declared in <Variable>");
+      if (pit->second.kind == role::reward) fail(at, "a reward variable as a parent", "state, action or observation variables");
+      out.dims.push_back(pit->second);
+      out.dim_names.push_back(p);
+    }
     if (conditional) {
       if (var_.kind == role::reward || var_.kind == role::action)
         fail(at, "neither a state nor an observation variable", "a <CondProb> of a state or observation variable");
       out.dims.push_back(var_);
-      out.dim_names.push_back(vars[0]);
+      out.dim_names.push_back(t.variable);
     } else if (var_.kind != role::reward) {
       fail(at, "not a reward variable", "a <Func> of a <RewardVar>");
     }
@@ -302,19 +406,9 @@ class pomdpx_reader {
     charge(slices, at);
     if (conditional) out.rows.resize(slices);
     else out.values.assign(slices, 0.0);
-    const auto param = t.get_child_optional("Parameter");
-    if (!param) fail(at, "no <Parameter>", "a <Parameter type=\"TBL\">");
-    const std::string type = attribute(*param, "type");
-    if (!type.empty() && type != "TBL")
-      fail(at, "unsupported <Parameter> type", "type=\"TBL\"", "'" + type + "'", "dtplan reads tables (TBL) only");
-    std::size_t k = 0;
-    for (const auto& [key, entry] : *param) {
-      if (key == "<xmlattr>" || key == "<xmlcomment>") continue;
-      ++k;
-      if (key != "Entry") fail(at, "unexpected <" + key + "> in <Parameter>", "<Entry>");
-      read_entry(out, entry, at + " <Entry> " + std::to_string(k), conditional);
-    }
-    if (k == 0) fail(at, "no <Entry> in <Parameter>", "one or more entries");
+    if (t.entries.empty()) fail(at, "no <Entry> in <Parameter>", "one or more entries");
+    for (std::size_t k = 0; k < t.entries.size(); ++k)
+      compile_entry(out, t.entries[k], at + " <Entry> " + std::to_string(k + 1), conditional);
     for (auto& row : out.rows) {
       // Stable, so that among assignments to one value the latest stays last and holds.
       std::stable_sort(row.begin(), row.end(), [](const weighted_index& x, const weighted_index& y) { return x.index < y.index; });
@@ -328,13 +422,15 @@ class pomdpx_reader {
     return out;
   }
 
-  void read_entry(table& tbl, const ptree& entry, const std::string& where, bool conditional) {
-    const std::string instance = entry.get<std::string>("Instance", "");
-    const auto tokens = words(instance);
-    if (tokens.size() != tbl.dims.size())
+  void compile_entry(table& tbl, const pomdpx_entry& entry, const std::string& where, bool conditional) {
+    const auto& tokens = entry.instance;
+    if (tokens.size() != tbl.dims.size()) {
+      std::string instance;
+      for (const auto& w : tokens) instance += (instance.empty() ? "" : " ") + w;
       fail(where, "wrong number of values in <Instance>",
            std::to_string(tbl.dims.size()) + " (one per " + (conditional ? "parent and the variable" : "parent") + ")",
            std::to_string(tokens.size()) + " in '" + instance.substr(0, 60) + "'");
+    }
     const std::size_t n = tokens.size();
     std::vector<std::uint32_t> fixed(n, none);
     std::vector<std::size_t> dashes;
@@ -354,23 +450,21 @@ class pomdpx_reader {
     }
     charge(expanded, where);
     const char* table_name = conditional ? "ProbTable" : "ValueTable";
-    const auto text = entry.get_optional<std::string>(table_name);
-    if (!text) fail(where, std::string("no <") + table_name + ">", std::string("a <") + table_name + "> element");
-    const auto values = words(*text);
     enum class kind { list, uniform, identity } k = kind::list;
-    std::vector<real> numbers;
-    if (values.size() == 1 && values[0] == "uniform") {
-      if (!conditional) fail(where, "'uniform' in a <ValueTable>", "numbers");
+    const std::vector<real>& numbers = entry.values;
+    if (!conditional && !entry.keyword.empty()) fail(where, "'" + entry.keyword + "' in a <ValueTable>", "numbers");
+    if (entry.keyword == "uniform") {
       k = kind::uniform;
-    } else if (values.size() == 1 && values[0] == "identity") {
-      if (!conditional) fail(where, "'identity' in a <ValueTable>", "numbers");
-      if (dashes.size() != 2 || tbl.sizes[dashes[0]] != tbl.sizes[dashes[1]] || dashes[1] != n - 1)
+    } else if (entry.keyword == "identity") {
+      if (dashes.size() != 2 || tbl.sizes[dashes[0]] != tbl.sizes[dashes[1]] || dashes[1] != n - 1) {
+        std::string instance;
+        for (const auto& w : tokens) instance += (instance.empty() ? "" : " ") + w;
         fail(where, "'identity' needs two '-' of the same size, the last for the variable",
              "an <Instance> like 'a - -'", "'" + instance + "'");
+      }
       k = kind::identity;
     } else {
-      numbers.reserve(values.size());
-      for (const auto& w : values) numbers.push_back(number(w, where + " <" + table_name + ">"));
+      if (!entry.keyword.empty()) fail(where, "unknown keyword '" + entry.keyword + "'", "'uniform', 'identity' or numbers");
       if (numbers.size() != dash_cells && numbers.size() != 1)
         fail(where, std::string("wrong number of values in <") + table_name + ">",
              std::to_string(dash_cells) + " (the product of the sizes of the '-' positions) or 1",
@@ -448,12 +542,10 @@ class pomdpx_reader {
       warn(t.where + ": renormalised " + std::to_string(renormalised) + " distributions within the tolerance");
   }
 
-  void read_initial(const ptree& t) {
+  void compile_initial(const std::vector<pomdpx_table>& tables) {
     initial_.assign(states_.size(), {});
-    for (const auto& [key, c] : t) {
-      if (key == "<xmlcomment>" || key == "<xmlattr>") continue;
-      if (key != "CondProb") fail("<InitialStateBelief>", "unexpected <" + key + ">", "<CondProb>");
-      table tbl = read_table(c, "<InitialStateBelief> <CondProb>", true);
+    for (const auto& t : tables) {
+      table tbl = compile_table(t, "<InitialStateBelief> <CondProb>", true);
       if (tbl.dims.size() != 1)
         fail(tbl.where, "the initial belief of '" + tbl.dim_names.back() + "' has parents", "<Parent>null</Parent>");
       if (var_.kind != role::prev && var_.kind != role::curr)
@@ -468,13 +560,11 @@ class pomdpx_reader {
              "a <CondProb> with <Var>" + states_[i].name + "</Var>");
   }
 
-  void read_transitions(const ptree& t) {
+  void compile_transitions(const std::vector<pomdpx_table>& tables) {
     transitions_.resize(states_.size());
     std::vector<bool> seen(states_.size(), false);
-    for (const auto& [key, c] : t) {
-      if (key == "<xmlcomment>" || key == "<xmlattr>") continue;
-      if (key != "CondProb") fail("<StateTransitionFunction>", "unexpected <" + key + ">", "<CondProb>");
-      table tbl = read_table(c, "<StateTransitionFunction> <CondProb>", true);
+    for (const auto& t : tables) {
+      table tbl = compile_table(t, "<StateTransitionFunction> <CondProb>", true);
       if (var_.kind != role::curr)
         fail(tbl.where, "not a current-state variable", "a transition <CondProb> of a vnameCurr variable");
       for (std::size_t i = 0; i + 1 < tbl.dims.size(); ++i)
@@ -492,13 +582,11 @@ class pomdpx_reader {
              "a <CondProb> with <Var>" + curr_names_[i] + "</Var>");
   }
 
-  void read_observations(const ptree& t) {
+  void compile_observations(const std::vector<pomdpx_table>& tables) {
     obs_tables_.resize(observations_.size());
     std::vector<bool> seen(observations_.size(), false);
-    for (const auto& [key, c] : t) {
-      if (key == "<xmlcomment>" || key == "<xmlattr>") continue;
-      if (key != "CondProb") fail("<ObsFunction>", "unexpected <" + key + ">", "<CondProb>");
-      table tbl = read_table(c, "<ObsFunction> <CondProb>", true);
+    for (const auto& t : tables) {
+      table tbl = compile_table(t, "<ObsFunction> <CondProb>", true);
       if (var_.kind != role::observation)
         fail(tbl.where, "not an observation variable", "an <ObsFunction> <CondProb> of an <ObsVar>");
       for (std::size_t i = 0; i + 1 < tbl.dims.size(); ++i)
@@ -515,11 +603,9 @@ class pomdpx_reader {
              "a <CondProb> with <Var>" + observations_[i].name + "</Var>");
   }
 
-  void read_rewards(const ptree& t) {
-    for (const auto& [key, c] : t) {
-      if (key == "<xmlcomment>" || key == "<xmlattr>") continue;
-      if (key != "Func") fail("<RewardFunction>", "unexpected <" + key + ">", "<Func>");
-      table tbl = read_table(c, "<RewardFunction> <Func>", false);
+  void compile_rewards(const std::vector<pomdpx_table>& tables) {
+    for (const auto& t : tables) {
+      table tbl = compile_table(t, "<RewardFunction> <Func>", false);
       for (std::size_t i = 0; i < tbl.dims.size(); ++i)
         if (tbl.dims[i].kind == role::observation)
           fail(tbl.where, "parent '" + tbl.dim_names[i] + "'", "actions and state variables",
@@ -562,7 +648,7 @@ class pomdpx_reader {
     }
   }
 
-  sparse_pomdp build() {
+  sparse_pomdp flatten() {
     const std::uint32_t n = num_states_, na = num_actions_;
     std::vector<std::uint32_t> s_radix, o_radix;
     for (const auto& v : states_) s_radix.push_back(static_cast<std::uint32_t>(v.values.size()));
@@ -793,6 +879,65 @@ inline void write_pomdpx_impl(const sparse_mdp& m, const sparse_pomdp* pomdp, st
 [[nodiscard]] inline sparse_pomdp read_pomdpx(const std::filesystem::path& path, const cassandra_options& options = {}) {
   const std::string text = io_detail::read_whole_file(path);
   return parse_pomdpx(text, path.string(), options);
+}
+
+/// Parses POMDPX text into its factored document, checked as `parse_pomdpx` checks it (names,
+/// values, table shapes, probabilities) but not enumerated: the size of the text, not of the joint
+/// state space. `write_pomdpx` writes it back entry for entry.
+[[nodiscard]] inline factored_pomdpx parse_factored_pomdpx(std::string_view text, const std::string& file_name = {},
+                                                           const cassandra_options& options = {}) {
+  io_detail::pomdpx_reader reader(file_name, options);
+  auto doc = reader.document(text);
+  reader.compile(doc);
+  return doc;
+}
+
+/// Reads a POMDPX file into its factored document (see `parse_factored_pomdpx`).
+[[nodiscard]] inline factored_pomdpx read_factored_pomdpx(const std::filesystem::path& path,
+                                                          const cassandra_options& options = {}) {
+  const std::string text = io_detail::read_whole_file(path);
+  return parse_factored_pomdpx(text, path.string(), options);
+}
+
+/// The enumerated POMDP of a factored document (the flattening of the file comment); `name` is
+/// used in error messages and as the model's source.
+[[nodiscard]] inline sparse_pomdp flatten_pomdpx(const factored_pomdpx& doc, const std::string& name = {},
+                                                 const cassandra_options& options = {}) {
+  io_detail::pomdpx_reader reader(name, options);
+  reader.compile(doc);
+  return reader.build();
+}
+
+/// The sizes of a factored document: joint values of its state variables, split into observed
+/// (fullyObs) and hidden ones, of its observation and action variables.
+struct pomdpx_sizes {
+  std::size_t states = 1, observed_states = 1, hidden_states = 1, observations = 1, actions = 1;
+};
+[[nodiscard]] inline pomdpx_sizes sizes_of(const factored_pomdpx& doc) {
+  pomdpx_sizes z;
+  for (const auto& v : doc.states) (v.observed ? z.observed_states : z.hidden_states) *= v.values.size();
+  z.states = z.observed_states * z.hidden_states;
+  for (const auto& v : doc.observations) z.observations *= v.values.size();
+  for (const auto& v : doc.actions) z.actions *= v.values.size();
+  return z;
+}
+
+/// The slices of the flat model that the document's observed (fullyObs) variables make: slice = the
+/// joint value of the observed variables (APPL's obsValue), position within it = the joint value of
+/// the hidden ones (APPL's MOMDP vector index), both with the first declared variable slowest.
+[[nodiscard]] inline state_slices pomdpx_slices(const factored_pomdpx& doc) {
+  const auto z = sizes_of(doc);
+  std::vector<std::uint32_t> labels(z.states);
+  for (std::size_t s = 0; s < z.states; ++s) {
+    std::size_t rest = s, x = 0, x_scale = 1;
+    for (std::size_t i = doc.states.size(); i-- > 0;) {
+      const std::size_t n = doc.states[i].values.size(), v = rest % n;
+      rest /= n;
+      if (doc.states[i].observed) x += v * x_scale, x_scale *= n;
+    }
+    labels[s] = static_cast<std::uint32_t>(x);
+  }
+  return slices_from_labels(std::move(labels));
 }
 
 /// Writes a POMDP as POMDPX (one state, one observation and one action variable).

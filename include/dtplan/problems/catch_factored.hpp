@@ -431,13 +431,13 @@ factored_pomdpx compose(const Task& task, const M& m, bool split) {
   }
   doc.states.push_back({"grasp", {"g0", "g1"}, true});
   doc.states.push_back({"ball", numbered("k", lay.samples), true});
-  doc.action.name = "action";
-  for (action_index a = 0; a < na; ++a) doc.action.values.push_back(task.action_name(a));
+  doc.actions.assign(1, pomdpx_variable{.name = "action"});
+  for (action_index a = 0; a < na; ++a) doc.actions[0].values.push_back(task.action_name(a));
   std::vector<std::string> prev{"action"}, curr{"action"};
   for (const auto& v : doc.states) prev.push_back(v.name + "_0"), curr.push_back(v.name + "_1");
   std::vector<std::uint32_t> sizes{static_cast<std::uint32_t>(na)};
   for (auto n : lay.sizes()) sizes.push_back(n);
-  std::vector<const std::vector<std::string>*> names{&doc.action.values};
+  std::vector<const std::vector<std::string>*> names{&doc.actions[0].values};
   for (const auto& v : doc.states) names.push_back(&v.values);
   const std::size_t grasp_dim = 1 + lay.hand_vars();
   std::vector<std::uint32_t> masks;
