@@ -60,7 +60,8 @@ class mpi_run {
     const distributed::communicator& comm = *comm_;
     const distributed::local_mdp block = distributed::distribute(comm, m);
     value_iteration local = cfg;
-    local.progress = comm.root() ? cfg.progress : progress_callback{};
+    // Every rank takes part in the progress report's reduction; rank 0 prints it.
+    if (cfg.progress && !comm.root()) local.progress = [](const progress_report&) {};
     const distributed::mdp_block_solution s =
         distributed::run_or_abort(comm, [&] { return distributed::solve(comm, local, block); });
     std::vector<real> values = distributed::gather(comm, block.partition(), std::span<const real>(s.values));

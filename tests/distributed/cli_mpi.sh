@@ -66,6 +66,26 @@ assert many["ranks"] == ranks and many["comm_s"] >= 0 and (many["halo_values"] >
 print(f"solve: {ranks} ranks: same JSON, {many['halo_values']} halo values per sweep, comm {many['comm_s']:.4f} s")
 PY
 
+# --progress: rank 0's lines carry the bounds on the start's value (reduced over the ranks).
+run "${mpi[@]}" "$dtplan" solve "$work/random.mdp" --mdp --epsilon 1e-12 --progress > /dev/null 2> "$work/progress.err"
+grep -q "value_iteration: iteration 1, .*bounds \[[-0-9]" "$work/progress.err" \
+  || { echo "no progress line with bounds:"; cat "$work/progress.err"; exit 1; }
+! grep -qi "nan" "$work/progress.err" || { echo "progress bounds are NaN:"; cat "$work/progress.err"; exit 1; }
+
+# check --values: the per-state answers gathered on rank 0, within the bounds of one process's.
+run "$dtplan" check "$work/chain.tra" "$work/chain.lab" 'P=? [ F "goal" ]' --values "$work/v1.csv" > /dev/null
+run "${mpi[@]}" "$dtplan" check "$work/chain.tra" "$work/chain.lab" 'P=? [ F "goal" ]' --values "$work/vK.csv" > /dev/null
+"$py" - "$work/v1.csv" "$work/vK.csv" <<'PY'
+import csv, sys
+one, many = list(csv.DictReader(open(sys.argv[1]))), list(csv.DictReader(open(sys.argv[2])))
+assert len(one) == len(many) == 300, (len(one), len(many))
+for a, b in zip(one, many):
+    assert a["state"] == b["state"]
+    # Both intervals hold the exact value: they overlap.
+    assert float(b["lower"]) <= float(a["upper"]) + 1e-12 and float(a["lower"]) <= float(b["upper"]) + 1e-12, (a, b)
+print("check --values: 300 states, the intervals overlap one process's")
+PY
+
 # check: reachability, a bound, an expected reward.
 for property in 'P=? [ F "goal" ]' 'P>=0.3 [ F "goal" ]' 'R=? [ F "goal" ]' 'P=? [ F<=8 "goal" ]'; do
   run "$dtplan" check "$work/chain.tra" "$work/chain.lab" "$property" --srew "$work/chain.srew" --json > "$work/c1.json" || true

@@ -53,6 +53,21 @@ struct mdp_block_solution {
   std::uint64_t halo_values = 0;   ///< values received per sweep, summed over the ranks
 };
 
+/// Σ_s b0(s)·V(s) over the model's start distribution, summed in the distribution's order (as
+/// `start_value` does), from the owned blocks of V. Collective; the same on every rank.
+[[nodiscard]] inline real start_value(const communicator& comm, const block_partition& p, const sparse_distribution& initial,
+                                      std::span<const real> block) {
+  const int me = comm.rank();
+  std::vector<real> picked;
+  for (auto [s, prob] : initial)
+    picked.push_back(s >= p.begin(me) && s < p.end(me) ? block[s - p.begin(me)] : 0.0);
+  comm.allreduce(std::span<real>(picked), MPI_SUM);  // one non-zero term each: exact
+  real acc = 0.0;
+  std::size_t k = 0;
+  for (auto [s, prob] : initial) acc += prob * picked[k++];
+  return acc;
+}
+
 /// CPU seconds of the calling thread (CLOCK_THREAD_CPUTIME_ID).
 [[nodiscard]] inline double thread_cpu_seconds() {
   timespec t{};
@@ -62,7 +77,8 @@ struct mdp_block_solution {
 
 /// Jacobi value iteration on the ranks of `comm`; `m` is this rank's block. Collective. `cfg.order` must
 /// be Jacobi and the discount below 1; `cfg.initial_values`, when given, is the owned block of V₀.
-/// `cfg.progress` is called on rank 0 only (residual and iteration; no start bounds).
+/// `cfg.progress`, when set, is called on every rank after every sweep with the residual and the bounds on the
+/// start's value (a reduction over the ranks computes them: set it on all ranks or on none; print on one).
 [[nodiscard]] inline mdp_block_solution solve(const communicator& comm, const value_iteration& cfg, const local_mdp& m) {
   const stopwatch clock;
   const double comm_start = comm.comm_seconds();
@@ -123,9 +139,14 @@ struct mdp_block_solution {
     if (!status && r[4] != 0.0) status = solver_status::interrupted;
     if (!status && out.iterations >= stop.iterations) status = solver_status::iteration_limit;
     if (!status && r[3] != 0.0) status = solver_status::time_limit;
-    if (cfg.progress && comm.root())
-      cfg.progress(progress_report{.stage = "value_iteration", .iteration = out.iterations, .elapsed_s = clock.seconds(),
-                                   .residual = out.residual});
+    if (cfg.progress) {
+      progress_report report{.stage = "value_iteration", .iteration = out.iterations, .elapsed_s = clock.seconds(),
+                             .residual = out.residual};
+      // Σ b0(s)(V_{k+1}(s) + shift) ± half_width: the start's value lies in between (McQueen's bounds).
+      report.lower = start_value(comm, m.partition(), m.global_initial(), std::span<const real>(values.data(), n)) + shift - half_width;
+      report.upper = report.lower + 2.0 * half_width;
+      cfg.progress(report);
+    }
   }
   values.resize(n);
   if (*status != solver_status::diverged)
@@ -136,21 +157,6 @@ struct mdp_block_solution {
   out.time_s = clock.seconds();
   out.comm_s = comm.comm_seconds() - comm_start;
   return out;
-}
-
-/// Σ_s b0(s)·V(s) over the model's start distribution, summed in the distribution's order (as
-/// `start_value` does), from the owned blocks of V. Collective; the same on every rank.
-[[nodiscard]] inline real start_value(const communicator& comm, const block_partition& p, const sparse_distribution& initial,
-                                      std::span<const real> block) {
-  const int me = comm.rank();
-  std::vector<real> picked;
-  for (auto [s, prob] : initial)
-    picked.push_back(s >= p.begin(me) && s < p.end(me) ? block[s - p.begin(me)] : 0.0);
-  comm.allreduce(std::span<real>(picked), MPI_SUM);  // one non-zero term each: exact
-  real acc = 0.0;
-  std::size_t k = 0;
-  for (auto [s, prob] : initial) acc += prob * picked[k++];
-  return acc;
 }
 
 }  // namespace dtplan::distributed
