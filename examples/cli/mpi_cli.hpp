@@ -9,7 +9,7 @@
 // Every rank reads the model files; each keeps its block for the solve. Rank 0 gathers the values and prints
 // the same output as one process, the JSON with three more keys: "ranks", "halo_values" (values received per
 // sweep, summed over ranks) and "comm_s" (the largest time a rank spent communicating). The other ranks print
-// nothing. A request no distributed solver fits runs the single-process solver when there is one rank, and is
+// nothing but errors: an error that every rank meets alike (a bad file, an unsupported request) is printed by each. A request no distributed solver fits runs the single-process solver when there is one rank, and is
 // an error (exit status 2, on every rank) otherwise. A failure on one rank during the solve aborts all ranks
 // (MPI_Abort, exit status 2); checks whose outcome can differ by rank are agreed first and fail on all alike.
 #include <dtplan/core/progress.hpp>

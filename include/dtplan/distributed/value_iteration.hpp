@@ -5,8 +5,8 @@
 ///
 /// Each sweep: the halo exchange brings the off-rank successor values of the last sweep (values of
 /// V_k); every rank backs up its own states with the house `bellman_operator` (V_{k+1} = L V_k on its
-/// block); one MPI_Allreduce (MAX) of four numbers (−d_min, d_max, a NaN flag and the ranks' time / cancel
-/// votes) gives every rank the same d_min, d_max of d = V_{k+1} − V_k over all states. The proof in
+/// block); one MPI_Allreduce (MAX) of five numbers (−d_min, d_max, a NaN flag and the ranks' time-limit and
+/// cancel votes) gives every rank the same d_min, d_max of d = V_{k+1} − V_k over all states. The proof in
 /// value_iteration.hpp needs only these two numbers: V* ∈ [V_{k+1} + γ/(1−γ)·d_min, V_{k+1} + γ/(1−γ)·d_max],
 /// so the rule "stop when the half width γ/(1−γ)(d_max − d_min)/2 ≤ ε, return the midpoint" and `bound`
 /// are the single-process ones; a Jacobi sweep does the same arithmetic in the same order whatever the
