@@ -5,7 +5,8 @@
 // IN is read as dtplan::read_model does (extension and content). OUT's extension picks the writer:
 // .pomdp (a POMDP), .mdp (an MDP; a POMDP's observations are dropped, with a warning), .pomdpx
 // (a POMDP, or the fully observable form of an MDP). The output goes to a temporary file renamed
-// into place, so an interrupted run leaves no half-written file; OUT may not be IN.
+// into place, so an interrupted run leaves no half-written file; OUT may not be IN. POMDPX to POMDPX keeps
+// the file factored (its variables, tables and entries, never enumerated), so it comes out at about its size.
 // Exit status: 0 written, 2 bad input or usage.
 #include "command.hpp"
 
@@ -44,6 +45,14 @@ int run(const convert_request& req) {
                  .hint = "give a different output file"});
   cassandra_options options;
   options.on_warning = [](const std::string& w) { std::fprintf(stderr, "%s\n", w.c_str()); };
+  if (ext == ".pomdpx" && io_detail::lower_extension(in) == ".pomdpx") {
+    const auto doc = read_factored_pomdpx(in, options);
+    write_pomdpx(doc, out);
+    const auto z = sizes_of(doc);
+    std::cout << "wrote " << out.string() << " (factored: " << doc.states.size() << " state variables, " << z.states
+              << " states, " << z.actions << " actions; not enumerated)\n";
+    return cli::ok;
+  }
   auto model = read_model(in, options);
   if (ext == ".pomdp") {
     if (model.index() != 1)

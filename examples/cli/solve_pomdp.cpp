@@ -16,6 +16,7 @@
 
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/appl_policy.hpp>
+#include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/read_model.hpp>
 #include <dtplan/model/unroll_horizon.hpp>
 #include <dtplan/solver/pbvi.hpp>
@@ -29,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <variant>
 
@@ -51,7 +53,17 @@ sparse_pomdp with_discount(const sparse_pomdp& m, real discount) {
 }
 
 int solve_pomdp(const solve_request& req) {
-  auto model = read_model(req.model_path);
+  // A POMDPX file is read factored first: its fully observed variables give the slices the solver keeps
+  // its vectors on, numbered as APPL's obsValues, so that the policy is written in APPL's MOMDP form.
+  std::shared_ptr<const state_slices> slices;
+  std::variant<sparse_mdp, sparse_pomdp> model;
+  if (io_detail::lower_extension(req.model_path) == ".pomdpx") {
+    const auto doc = read_factored_pomdpx(req.model_path);
+    model = flatten_pomdpx(doc, req.model_path);
+    if (auto x = pomdpx_slices(doc); x.num_slices() > 1) slices = std::make_shared<const state_slices>(std::move(x));
+  } else {
+    model = read_model(req.model_path);
+  }
   auto* loaded = std::get_if<sparse_pomdp>(&model);
   if (!loaded) throw error({.message = req.model_path + " is an MDP", .hint = "POMDP algorithms need a .pomdp file"});
   const sparse_pomdp m = req.discount ? with_discount(*loaded, *req.discount) : std::move(*loaded);
@@ -84,7 +96,8 @@ int solve_pomdp(const solve_request& req) {
     r = solve(sarsop{.precision = precision, .timeout_s = timeout, .cpu_time = req.cpu_time, .stop = cli::interrupt_stop(), .progress_interval_s = 1.0,
                      .progress = progress,
                      .mixed_observability = req.mixed_observability == "off" ? sarsop::observability::off
-                                                                             : sarsop::observability::automatic},
+                                                                             : sarsop::observability::automatic,
+                     .slices = req.horizon ? nullptr : slices},
               solved);
   } else if (algorithm == "pbvi") {
     r = solve(pbvi{.horizon = req.horizon.value_or(0), .precision = precision, .timeout_s = timeout, .progress = progress},
@@ -108,7 +121,8 @@ int solve_pomdp(const solve_request& req) {
   const bool stopped = r.status == solver_status::interrupted;  // Ctrl-C: report the bounds, write no result file
   if (!req.policy_path.empty() && !stopped)
     write_appl_policy(r.policy, std::filesystem::path(req.policy_path),
-                      {.model = std::filesystem::path(req.model_path).filename().string()});
+                      {.model = std::filesystem::path(req.model_path).filename().string(),
+                       .momdp = slices != nullptr && r.policy.slices() == slices});
 
   if (req.json) {
     nlohmann::json j{{"model", req.model_path},

@@ -266,3 +266,113 @@ TEST_CASE("malformed POMDPX files name the element and what was wrong") {
   CHECK(checked >= 10);
   CHECK(pomdpx_error("<pomdpx><Discount>0.9</Discount>").rfind("f.pomdpx:1: malformed XML", 0) == 0);
 }
+
+TEST_CASE("a factored POMDPX document reads without enumerating and writes back at its size, the same model") {
+  struct expected {
+    const char* file;
+    std::size_t states, observed, hidden, observations, actions;
+  };
+  // Sizes from facts/sarsop.md (|O| as SARSOP counts it: the observation variables alone).
+  const expected files[] = {{"Tiger.pomdpx", 2, 1, 2, 2, 3},
+                            {"Hallway.pomdpx", 60, 1, 60, 21, 5},
+                            {"TagAvoid.pomdpx", 870, 29, 30, 30, 5},
+                            {"RockSample_7_8.pomdpx", 12800, 50, 256, 2, 13},
+                            {"RockSample_11_11.pomdpx", 249856, 122, 2048, 2, 16}};
+  for (const auto& f : files) {
+    const auto path = test::benchmark_file(std::string("pomdp/sarsop-pomdpx/") + f.file);
+    if (!path) {
+      DTPLAN_PARTLY_ABSENT(f.file);
+      continue;
+    }
+    const std::string file = f.file;
+    CAPTURE(file);
+    const factored_pomdpx doc = read_factored_pomdpx(*path);
+    const auto z = sizes_of(doc);
+    CHECK(z.states == f.states);
+    CHECK(z.observed_states == f.observed);
+    CHECK(z.hidden_states == f.hidden);
+    CHECK(z.observations == f.observations);
+    CHECK(z.actions == f.actions);
+    std::ostringstream out;
+    write_pomdpx(doc, out);
+    const auto original = std::filesystem::file_size(*path);
+    MESSAGE(file << ": " << original << " bytes read, " << out.str().size() << " written");
+    CHECK(out.str().size() <= 2 * original);
+    // The written document is the same model as the file, state for state (flattened only to compare).
+    if (f.states <= 20000) {
+      const auto again = parse_factored_pomdpx(out.str(), "written.pomdpx");
+      require_same_model(flatten_pomdpx(again), read_pomdpx(*path), 0.0);
+      // Observed variables make the slices: one per observed joint value, each of the hidden joint values.
+      const auto slices = pomdpx_slices(doc);
+      CHECK(slices.num_slices() == f.observed);
+      for (const auto& m : slices.members) CHECK(m.size() == f.hidden);
+    }
+  }
+}
+
+TEST_CASE("a factored document keeps what the file wrote: names, NumValues, keywords, several action variables") {
+  const std::string text = R"(<?xml version="1.0"?>
+<pomdpx version="1.0"><Description>a &amp; b</Description><Discount>0.9</Discount>
+<Variable>
+  <StateVar vnamePrev="pos" vnameCurr="pos_next" fullyObs="true"><NumValues>2</NumValues></StateVar>
+  <StateVar vnamePrev="c_0" vnameCurr="c_1"><ValueEnum>x y</ValueEnum></StateVar>
+  <ObsVar vname="o"><ValueEnum>u v</ValueEnum></ObsVar>
+  <ActionVar vname="left"><ValueEnum>l0 l1</ValueEnum></ActionVar>
+  <ActionVar vname="right"><NumValues>3</NumValues></ActionVar>
+  <RewardVar vname="r1"/><RewardVar vname="r2"/>
+</Variable>
+<InitialStateBelief>
+  <CondProb><Var>pos</Var><Parent>null</Parent><Parameter><Entry><Instance>-</Instance><ProbTable>1 0</ProbTable></Entry></Parameter></CondProb>
+  <CondProb><Var>c_0</Var><Parent>null</Parent><Parameter><Entry><Instance>-</Instance><ProbTable>uniform</ProbTable></Entry></Parameter></CondProb>
+</InitialStateBelief>
+<StateTransitionFunction>
+  <CondProb><Var>pos_next</Var><Parent>left pos</Parent><Parameter>
+    <Entry><Instance>* - -</Instance><ProbTable>identity</ProbTable></Entry>
+    <Entry><Instance>l1 s0 -</Instance><ProbTable>0.25 0.75</ProbTable></Entry></Parameter></CondProb>
+  <CondProb><Var>c_1</Var><Parent>right c_0</Parent><Parameter>
+    <Entry><Instance>* - -</Instance><ProbTable>identity</ProbTable></Entry>
+    <Entry><Instance>a2 * -</Instance><ProbTable>uniform</ProbTable></Entry></Parameter></CondProb>
+</StateTransitionFunction>
+<ObsFunction>
+  <CondProb><Var>o</Var><Parent>c_1</Parent><Parameter><Entry><Instance>- -</Instance><ProbTable>0.8 0.2 0.3 0.7</ProbTable></Entry></Parameter></CondProb>
+</ObsFunction>
+<RewardFunction>
+  <Func><Var>r1</Var><Parent>left</Parent><Parameter><Entry><Instance>-</Instance><ValueTable>-1 2</ValueTable></Entry></Parameter></Func>
+  <Func><Var>r2</Var><Parent>c_0</Parent><Parameter><Entry><Instance>y</Instance><ValueTable>5</ValueTable></Entry></Parameter></Func>
+</RewardFunction>
+</pomdpx>)";
+  const auto doc = parse_factored_pomdpx(text, "kept.pomdpx");
+  CHECK(doc.description == "a & b");
+  REQUIRE(doc.states.size() == 2);
+  CHECK(doc.states[0].prev() == "pos");
+  CHECK(doc.states[0].curr() == "pos_next");
+  CHECK(doc.states[0].numbered);
+  CHECK(doc.states[0].observed);
+  CHECK(doc.states[1].name == "c");
+  REQUIRE(doc.actions.size() == 2);
+  CHECK(doc.actions[1].values == std::vector<std::string>{"a0", "a1", "a2"});
+  CHECK(doc.reward_variables == std::vector<std::string>{"r1", "r2"});
+  CHECK(doc.initial[1].entries[0].keyword == "uniform");
+  std::ostringstream out;
+  write_pomdpx(doc, out);
+  const std::string written = out.str();
+  CHECK(written.find("vnamePrev=\"pos\" vnameCurr=\"pos_next\"") != std::string::npos);
+  CHECK(written.find("<NumValues>3</NumValues>") != std::string::npos);
+  CHECK(written.find("<ProbTable>identity</ProbTable>") != std::string::npos);
+  CHECK(written.find("a &amp; b") != std::string::npos);
+  // Written and read back: the same model as the text; 2 x 2 states, 2 x 3 joint actions.
+  const auto m = flatten_pomdpx(parse_factored_pomdpx(written, "again.pomdpx"));
+  require_same_model(m, parse_pomdpx(text, "kept.pomdpx"), 0.0);
+  REQUIRE(m.num_states() == 4);
+  REQUIRE(m.num_actions() == 6);
+  // Joint action (left, right) = left * 3 + right; the reward sums r1 (of left) and r2 (c = y).
+  CHECK(m.reward(1, 3) == 2.0 + 5.0);  // state (s0, y), action (l1, a0)
+  CHECK(m.reward(0, 2) == -1.0);       // state (s0, x), action (l0, a2)
+  // (l1, a2) from (s0, x): pos moves with 0.25 / 0.75, c becomes uniform.
+  CHECK(t_of(m.as_mdp(), 0, 5, 0) == doctest::Approx(0.125));
+  CHECK(t_of(m.as_mdp(), 0, 5, 3) == doctest::Approx(0.375));
+  // A document composed in code is checked as a file is: a reward table with a keyword is refused.
+  auto bad = doc;
+  bad.rewards[0].entries[0] = {.instance = {"-"}, .values = {}, .keyword = "uniform"};
+  CHECK_THROWS_WITH_AS(flatten_pomdpx(bad, "bad"), doctest::Contains("'uniform' in a <ValueTable>"), error);
+}

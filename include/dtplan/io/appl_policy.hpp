@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -274,6 +275,23 @@ inline void write_appl_policy(const alpha_vector_policy& policy, std::ostream& o
   }
   out << "</AlphaVector> </Policy>\n";
   if (!out) throw error("error while writing an APPL policy");
+}
+
+/// An APPL MOMDP policy (vectors per obsValue over the hidden states, as pomdpsol writes for a POMDPX
+/// file with fully observed variables) as a policy over the flat model's slices, so that it takes flat
+/// beliefs: `slices` from `pomdpx_slices` of that file, `off_slice_value` a lower bound on any plan's
+/// value (min R / (1 − γ)). A plain policy (numObsValue 1) is returned as it is. Throws when a vector's
+/// length or obsValue does not fit the slices.
+[[nodiscard]] inline alpha_vector_policy momdp_policy_over_slices(const alpha_vector_policy& appl,
+                                                                  std::shared_ptr<const state_slices> slices,
+                                                                  real off_slice_value) {
+  bool momdp = false;
+  for (const auto& v : appl.vectors()) momdp = momdp || v.observed_state != no_observed_state;
+  if (!momdp) return appl;
+  std::vector<alpha_vector> vectors = appl.vectors();
+  for (auto& v : vectors)
+    if (v.observed_state == no_observed_state) v.observed_state = 0;  // obsValue 0 of a one-slice file
+  return alpha_vector_policy(std::move(vectors), std::move(slices), off_slice_value);
 }
 
 /// Writes an APPL `.policy` file through a temporary file renamed into place.

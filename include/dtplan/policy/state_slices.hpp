@@ -111,6 +111,17 @@ template <Pomdp M>
   return slices_from_labels(std::move(labels));
 }
 
+/// min R(s, a) / (1 − γ): no plan from any state earns less, so a vector may take it off its slice
+/// and stay a lower bound (−∞ when γ = 1).
+template <Mdp M>
+[[nodiscard]] real worst_plan_value(const M& m) {
+  if (!(m.discount() < 1.0)) return -std::numeric_limits<real>::infinity();
+  real r_min = std::numeric_limits<real>::infinity();
+  for (state_index s = 0; s < m.num_states(); ++s)
+    for (action_index a = 0; a < m.num_actions(); ++a) r_min = std::min(r_min, m.reward(s, a));
+  return r_min / (1.0 - m.discount());
+}
+
 /// Throws `error` unless every observation after every action comes from states of one slice.
 template <Pomdp M>
 void check_slices(const M& m, const state_slices& slices) {

@@ -564,10 +564,7 @@ class sarsop_engine {
     else found = std::make_shared<const state_slices>(observation_slices(m_));
     if (found->num_slices() < 2) return;
     slices_ = std::move(found);
-    real r_min = std::numeric_limits<real>::infinity();
-    for (state_index s = 0; s < m_.num_states(); ++s)
-      for (action_index a = 0; a < m_.num_actions(); ++a) r_min = std::min(r_min, m_.reward(s, a));
-    off_slice_ = r_min / (1.0 - gamma_);
+    off_slice_ = worst_plan_value(m_);
     slice_alphas_.assign(slices_->num_slices(), {});
     upper_.set_groups(slices_->num_slices() + 1);
   }
