@@ -107,6 +107,15 @@ class halo_exchange {
   /// owners. Collective among neighbours; `comm` must be the planning communicator.
   template <class T>
   void exchange(const communicator& comm, std::span<T> values, int stride = 1) const {
+    start(comm, values, stride);
+    finish(comm);
+  }
+
+  /// `exchange` in two halves, so that work which reads no halo entry can run while the messages travel:
+  /// `start` posts the receives into the tail of `values` and sends the owned entries the neighbours need;
+  /// `finish` waits for both. Between them the tail must not be read, nor the owned entries written.
+  template <class T>
+  void start(const communicator& comm, std::span<T> values, int stride = 1) const {
     if (ranks_ == 1) return;
     const double t = MPI_Wtime();
     std::vector<T>& buffer = send_buffer<T>();
@@ -123,7 +132,15 @@ class halo_exchange {
     for (const link& l : send_)
       MPI_Isend(buffer.data() + static_cast<std::size_t>(l.offset) * static_cast<std::size_t>(stride), l.count * stride,
                 datatype<T>(), l.rank, tag, comm.native(), &requests_[q++]);
-    MPI_Waitall(static_cast<int>(q), requests_.data(), MPI_STATUSES_IGNORE);
+    pending_ = static_cast<int>(q);
+    comm.add_comm_seconds(MPI_Wtime() - t);
+  }
+
+  void finish(const communicator& comm) const {
+    if (pending_ == 0) return;
+    const double t = MPI_Wtime();
+    MPI_Waitall(pending_, requests_.data(), MPI_STATUSES_IGNORE);
+    pending_ = 0;
     comm.add_comm_seconds(MPI_Wtime() - t);
   }
 
@@ -144,6 +161,7 @@ class halo_exchange {
   std::vector<state_index> send_indices_;  ///< local indices of owned states, grouped by receiving rank
   std::vector<link> recv_, send_;
   mutable std::vector<MPI_Request> requests_;
+  mutable int pending_ = 0;  ///< requests posted by `start`, not yet completed
   mutable std::vector<double> real_buffer_;
   mutable std::vector<std::uint8_t> byte_buffer_;
 };

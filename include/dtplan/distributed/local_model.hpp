@@ -62,6 +62,10 @@ class local_mdp {
   [[nodiscard]] std::uint64_t global_states() const { return partition_.num_states(); }
   [[nodiscard]] std::uint64_t global_transitions() const noexcept { return global_transitions_; }
   [[nodiscard]] const sparse_distribution& global_initial() const noexcept { return initial_; }
+  /// Owned states whose rows read no halo entry, and those that do (both in increasing order): a sweep
+  /// backs up the first while the halo exchange is in flight.
+  [[nodiscard]] std::span<const state_index> interior() const noexcept { return interior_; }
+  [[nodiscard]] std::span<const state_index> boundary() const noexcept { return boundary_; }
 
   /// Builds from this rank's rows; `columns` global. Collective (plans the halo).
   local_mdp(const communicator& comm, block_partition partition, action_index num_actions, real discount,
@@ -72,6 +76,13 @@ class local_mdp {
         rewards_(std::move(rewards)), initial_(std::move(initial)) {
     halo_ = halo_exchange(comm, partition_, columns_);
     global_transitions_ = comm.sum(columns_.size());
+    const std::size_t n = halo_.owned();
+    for (std::size_t s = 0; s < n; ++s) {
+      bool reads_halo = false;
+      for (nnz_index e = row_offsets_[s * num_actions_]; e < row_offsets_[(s + 1) * num_actions_] && !reads_halo; ++e)
+        reads_halo = columns_[e] >= n;
+      (reads_halo ? boundary_ : interior_).push_back(static_cast<state_index>(s));
+    }
   }
 
  private:
@@ -85,6 +96,7 @@ class local_mdp {
   sparse_distribution initial_, no_initial_;
   halo_exchange halo_;
   std::uint64_t global_transitions_ = 0;
+  std::vector<state_index> interior_, boundary_;
 };
 
 /// This rank's block of `m` under an even block partition. Collective; every rank passes the same model.

@@ -5,7 +5,7 @@
 ///
 /// Each sweep: the halo exchange brings the off-rank successor values of the last sweep (values of
 /// V_k); every rank backs up its own states with the house `bellman_operator` (V_{k+1} = L V_k on its
-/// block); one MPI_Allreduce (MAX) of five numbers (−d_min, d_max, a NaN flag and the ranks' time-limit and
+/// block), the states whose rows read no halo entry while the messages travel, the others after; one MPI_Allreduce (MAX) of five numbers (−d_min, d_max, a NaN flag and the ranks' time-limit and
 /// cancel votes) gives every rank the same d_min, d_max of d = V_{k+1} − V_k over all states. The proof in
 /// value_iteration.hpp needs only these two numbers: V* ∈ [V_{k+1} + γ/(1−γ)·d_min, V_{k+1} + γ/(1−γ)·d_max],
 /// so the rule "stop when the half width γ/(1−γ)(d_max − d_min)/2 ≤ ε, return the midpoint" and `bound`
@@ -68,6 +68,29 @@ struct mdp_block_solution {
   return acc;
 }
 
+namespace detail {
+struct sweep_stats {
+  real d_min = std::numeric_limits<real>::infinity();
+  real d_max = -std::numeric_limits<real>::infinity();
+  bool nan = false;
+};
+
+/// The Jacobi backups of `states`: next = L(current) there, the greedy actions, and d = next − current
+/// folded into `st` (the arithmetic of dtplan::detail::jacobi_sweep, state by state).
+inline void sweep(const bellman_operator<local_mdp>& op, std::span<const state_index> states, const real* current,
+                  real* next, action_index* actions, sweep_stats& st) {
+  for (const state_index s : states) {
+    const backup_result b = op.backup(s, current);
+    next[s] = b.value;
+    actions[s] = b.action;
+    const real d = b.value - current[s];
+    st.d_min = std::min(st.d_min, d);
+    st.d_max = std::max(st.d_max, d);
+    st.nan = st.nan || std::isnan(d);
+  }
+}
+}  // namespace detail
+
 /// CPU seconds of the calling thread (CLOCK_THREAD_CPUTIME_ID).
 [[nodiscard]] inline double thread_cpu_seconds() {
   timespec t{};
@@ -107,13 +130,18 @@ struct mdp_block_solution {
   std::optional<solver_status> status;
   real shift = 0.0;
   while (!status) {
-    m.halo().exchange(comm, std::span<real>(values));
-    const double cpu = thread_cpu_seconds();
-    const dtplan::detail::sweep_stats st = dtplan::detail::jacobi_sweep(op, values.data(), next.data(), actions.data(), n);
+    m.halo().start(comm, std::span<real>(values));
+    double cpu = thread_cpu_seconds();
+    detail::sweep_stats st;
+    detail::sweep(op, m.interior(), values.data(), next.data(), actions.data(), st);
+    out.compute_cpu_s += thread_cpu_seconds() - cpu;
+    m.halo().finish(comm);
+    cpu = thread_cpu_seconds();
+    detail::sweep(op, m.boundary(), values.data(), next.data(), actions.data(), st);
     out.compute_cpu_s += thread_cpu_seconds() - cpu;
     values.swap(next);
     ++out.iterations;
-    const bool nan = std::isnan(st.d_min) || std::isnan(st.d_max);
+    const bool nan = st.nan;
     // One reduction: −d_min and d_max (infinite on an empty block, neutral for MAX), the NaN flag, and the
     // votes of the limits that differ by rank (each rank's own clock, the cancel flag).
     std::array<real, 5> r{nan ? 0.0 : -st.d_min, nan ? 0.0 : st.d_max, nan ? 1.0 : 0.0,
