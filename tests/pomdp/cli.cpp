@@ -130,3 +130,54 @@ TEST_CASE("dtplan simulate: a written policy earns about its lower bound") {
   CHECK(run("simulate " + quoted(tiger) + " /nonexistent.policy").status == 2);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("dtplan on a factored POMDPX: info's factored sizes, convert keeps it factored, solve writes a MOMDP policy") {
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  const auto rs = dtplan::test::benchmark_file("pomdp/sarsop-pomdpx/RockSample_7_8.pomdpx");
+  DTPLAN_SKIP_UNLESS(rs, "pomdp/sarsop-pomdpx/RockSample_7_8.pomdpx not found");
+  const auto dir = scratch_dir();
+  // info: SARSOP's |O| = 2 beside the flat 100 (the observation variable times the 50 robot positions).
+  const auto info = run("info " + quoted(*rs) + " --json");
+  REQUIRE(info.status == 0);
+  const auto j = nlohmann::json::parse(info.out);
+  CHECK(j["observations"] == 100);
+  CHECK(j["factored"]["observations"] == 2);
+  CHECK(j["factored"]["observed_states"] == 50);
+  CHECK(j["factored"]["hidden_states"] == 256);
+  CHECK(j["factored"]["state_variables"].size() == 9);
+  const auto quick = run("info " + quoted(*rs) + " --json --factored-only");
+  REQUIRE(quick.status == 0);
+  CHECK(nlohmann::json::parse(quick.out)["factored"]["states"] == 12800);
+  CHECK(run("info " + quoted(dtplan::test::data_dir() / "tiger.pomdp") + " --factored-only").status == 2);
+  // convert: the document written back, about the file's size (flattened it would be ~58 MB).
+  const auto copy = dir / "rs78.pomdpx";
+  REQUIRE(run("convert " + quoted(*rs) + " " + quoted(copy)).status == 0);
+  CHECK(std::filesystem::file_size(copy) <= 2 * std::filesystem::file_size(*rs));
+  // solve: vectors per robot position, the policy in APPL's MOMDP form (256 hidden values, 50 obsValues).
+  const auto policy = dir / "rs78.policy";
+  const auto solved = run("solve " + quoted(copy) + " --timeout 3 --json --policy " + quoted(policy));
+  REQUIRE(solved.status == 0);
+  const auto s = nlohmann::json::parse(solved.out);
+  CHECK(s["slices"] == 50);
+  const std::string text = dtplan::test::shell_output("head -c 400 " + quoted(policy));
+  CHECK(text.find("vectorLength=\"256\" numObsValue=\"50\"") != std::string::npos);
+  // simulate reads it back through the file's slices; the policy earns about its lower bound or more.
+  const auto sim = run("simulate " + quoted(copy) + " " + quoted(policy) + " --episodes 300 --horizon 100 --json");
+  REQUIRE(sim.status == 0);
+  const auto r = nlohmann::json::parse(sim.out);
+  const double lower = s["lower"], high = r["high"];
+  CHECK(high >= lower - 0.95 * 10.0 * std::pow(0.95, 100) / 0.05);
+  // SARSOP's simulator reads the same file (when the peers are built beside the project).
+  const auto pomdpsim = dtplan::test::anchors_dir() / "sarsop" / "bin" / "pomdpsim";
+  if (!std::filesystem::exists(pomdpsim)) {
+    MESSAGE("pomdpsim absent: the MOMDP policy was not given to SARSOP's simulator");
+    return;
+  }
+  const std::string out = dtplan::test::shell_output(quoted(pomdpsim) + " " + quoted(copy) + " --policy-file " +
+                                                     quoted(policy) + " --simLen 100 --simNum 100 --srand 1");
+  MESSAGE(out.substr(out.size() > 400 ? out.size() - 400 : 0));
+  const auto at = out.find("100             ");
+  REQUIRE(at != std::string::npos);
+  const double mean = std::stod(out.substr(at + 16));
+  CHECK(mean > lower - 3.0);  // 100 runs: about ±1.2 at 95 %
+}
