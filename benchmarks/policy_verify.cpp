@@ -12,11 +12,15 @@
 // check_policy/Hallway, check_policy/RockSample_5_5: benchmark models (DTPLAN_BENCHMARK_DATA,
 // skipped when absent), planned here with the SARSOP-like solver (precision 1e-2, at most 20 s CPU),
 // their policies checked for reaching the goal (Hallway: states 56-59, the rewarded goal
-// location) or the exit state "st" (RockSample) at budgets of 10^3 to 10^5 beliefs.
+// location) or the exit state "st" (RockSample) at budgets of 10^3 to 10^5 beliefs. Args: order
+// (0 most probable first, 1 breadth first), budget, memory cap in MB (0: none).
 //
 // Counters: explored_beliefs, frontier_beliefs, product_states, product_transitions of the checked
 // chain, lower and upper bounds, exploration_s and check_s (the time is the check alone; planning
-// is done once, before the timed loop).
+// is done once, before the timed loop), memory_mb (the exploration's own estimate), peak_rss_mb
+// (the process's resident high-water mark during the row: reset through /proc/self/clear_refs
+// before it, read from /proc/self/status VmHWM after; it includes the model and policy, ~0 when
+// /proc is absent), stopped_by_memory.
 #include <dtplan/io/cassandra.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_labels.hpp>
@@ -32,6 +36,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <utility>
@@ -70,6 +75,25 @@ const planned_static_ball& static_ball(bool arm, int sigma) {
   return cache.emplace(std::pair{arm, sigma}, std::move(out)).first->second;
 }
 
+// The resident high-water mark: reset before a row, read after it (Linux; 0 elsewhere).
+void reset_peak_rss() {
+  std::ofstream clear("/proc/self/clear_refs");
+  if (clear) clear << "5";
+}
+double peak_rss_mb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0.0;
+      status >> kb;
+      return kb / 1024.0;
+    }
+    status.ignore(1 << 16, '\n');
+  }
+  return 0.0;
+}
+
 void set_counters(benchmark::State& state, const policy_check_result& r) {
   state.counters["explored_beliefs"] = static_cast<double>(r.explored_beliefs);
   state.counters["frontier_beliefs"] = static_cast<double>(r.frontier_beliefs);
@@ -79,7 +103,9 @@ void set_counters(benchmark::State& state, const policy_check_result& r) {
   state.counters["upper"] = r.upper;
   state.counters["exploration_s"] = r.exploration_s;
   state.counters["check_s"] = r.check_s;
-  state.SetLabel(r.complete ? "complete" : "frontier");
+  state.counters["memory_mb"] = static_cast<double>(r.memory_bytes) / (1024.0 * 1024.0);
+  state.counters["stopped_by_memory"] = r.stop == exploration_stop::memory ? 1.0 : 0.0;
+  state.SetLabel(r.complete ? "complete" : (r.stop == exploration_stop::memory ? "frontier, memory cap" : "frontier"));
 }
 
 // Args: arm (0/1), σ, budget.
@@ -87,10 +113,12 @@ void bm_static_ball(benchmark::State& state) {
   const planned_static_ball& b = static_ball(state.range(0) != 0, static_cast<int>(state.range(1)));
   const pctl::property unsafe = pctl::parse("P=? [ F \"unsafe\" ]");
   policy_check_result r;
+  reset_peak_rss();
   for (auto _ : state) {
     r = check_policy(b.model, b.policy, unsafe, b.labels, {.budget = static_cast<std::size_t>(state.range(2))});
     benchmark::DoNotOptimize(r);  // the whole result: a register constraint on one double member garbled it (GCC 12)
   }
+  state.counters["peak_rss_mb"] = peak_rss_mb();
   set_counters(state, r);
   // The policy graph as a controller, checked on the product chain (exact for the controller).
   const policy_graph g = make_policy_graph(b.model, b.policy, {.max_beliefs = static_cast<std::size_t>(state.range(2))});
@@ -148,10 +176,16 @@ void bm_file_policy(benchmark::State& state, const std::string& file) {
   }
   const pctl::property reach = pctl::parse("P=? [ F \"target\" ]");
   policy_check_result r;
+  const policy_check_options options{
+      .budget = static_cast<std::size_t>(state.range(1)),
+      .max_memory_bytes = static_cast<std::size_t>(state.range(2)) * 1024 * 1024,
+      .order = state.range(0) == 0 ? exploration_order::most_probable_first : exploration_order::breadth_first};
+  reset_peak_rss();
   for (auto _ : state) {
-    r = check_policy(f.model, f.policy, reach, f.labels, {.budget = static_cast<std::size_t>(state.range(0))});
+    r = check_policy(f.model, f.policy, reach, f.labels, options);
     benchmark::DoNotOptimize(r);  // the whole result: a register constraint on one double member garbled it (GCC 12)
   }
+  state.counters["peak_rss_mb"] = peak_rss_mb();
   set_counters(state, r);
   state.counters["states"] = static_cast<double>(f.model.num_states());
   state.counters["target_states"] = static_cast<double>(f.labels[0].second.count());
@@ -173,9 +207,12 @@ const bool registered = [] {
   for (const std::string file : {"pomdp/sarsop/Hallway.pomdp", "pomdp/rocksample-zmdp/RockSample_5_5.pomdp"})
     benchmark::RegisterBenchmark(("check_policy/" + std::filesystem::path(file).stem().string()).c_str(), bm_file_policy,
                                  file)
-        ->Arg(1'000)
-        ->Arg(10'000)
-        ->Arg(100'000)
+        ->Args({0, 1'000, 0})
+        ->Args({0, 10'000, 0})
+        ->Args({0, 100'000, 0})
+        ->Args({1, 10'000, 0})
+        ->Args({1, 100'000, 0})
+        ->Args({0, 100'000, 512})
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
   return true;

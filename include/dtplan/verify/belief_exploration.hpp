@@ -22,14 +22,19 @@
 ///
 /// Memory. `max_memory_bytes` (0: no limit) caps an estimate of what the exploration and the
 /// checking after it hold: the arena and index as they are, plus the product chain that the
-/// expanded beliefs will give, from its exact pair and transition counts (`product_bytes_per_state`
-/// and `_per_transition` bytes each: the product's CSR arrays, its build buffer and the checker's
-/// vectors, measured on Hallway). When the next expansion would cross the cap, exploration stops
-/// cleanly: what is left is frontier, and the bounds stay sound (the frontier is read as [0, 1]),
-/// only wider. b0 is always expanded.
+/// expanded beliefs will give, from its pair count (exact: the pairs at a node are its belief's
+/// support) and its transition count (entries into expanded beliefs one each, entries into the
+/// frontier lumped as the product lumps them, two per pair, and added when the belief they reach
+/// is expanded; equal targets are not merged, so this errs high), at `product_bytes_per_state` and
+/// `_per_transition` bytes each: the product's CSR arrays and index and the checker's vectors,
+/// calibrated on Hallway (benchmarks/policy_verify.cpp prints the estimate beside the measured peak
+/// resident size). It is an estimate, not a bound on the process. When the next expansion would
+/// cross the cap, exploration stops cleanly: what is left is frontier, and the bounds stay sound
+/// (the frontier is read as [0, 1]), only wider. b0 is always expanded.
 ///
-/// Complexity: per expansion one belief update, one best-vector search (|Γ|·|supp b|), and a hash
-/// and comparison per successor; O(log n) for the priority queue.
+/// Complexity: per expansion one belief update, one best-vector search (|Γ|·|supp b|), a hash and
+/// comparison per successor, one pass over the product entries it adds (the count above), and
+/// O(log n) for the priority queue.
 #include <dtplan/concepts/pomdp.hpp>
 #include <dtplan/core/error.hpp>
 #include <dtplan/fwd.hpp>
@@ -38,11 +43,13 @@
 #include <dtplan/solver/belief.hpp>
 #include <dtplan/verify/policy_graph.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <string>
 #include <utility>
@@ -74,7 +81,7 @@ struct belief_exploration_options {
   real merge_tolerance = 0.0;         ///< as policy_graph_options (0: equal beliefs only)
   exploration_order order = exploration_order::most_probable_first;
   std::size_t product_bytes_per_state = 96;       ///< the estimate's cost of one product pair
-  std::size_t product_bytes_per_transition = 48;  ///< and of one product transition
+  std::size_t product_bytes_per_transition = 16;  ///< and of one product transition
 };
 
 struct belief_exploration {
@@ -102,10 +109,17 @@ class belief_store {
 
   [[nodiscard]] std::size_t size() const noexcept { return hashes_.size(); }
   [[nodiscard]] std::size_t entries() const noexcept { return states_.size(); }
-  [[nodiscard]] std::size_t bytes() const noexcept {
-    return states_.capacity() * sizeof(state_index) + probabilities_.capacity() * sizeof(real) +
-           offsets_.capacity() * sizeof(std::uint64_t) + hashes_.capacity() * sizeof(std::uint64_t) +
-           vectors_.capacity() * sizeof(std::uint32_t) + slots_.capacity() * sizeof(std::uint32_t);
+  /// The bytes held once `beliefs` more beliefs of `entries` entries in all are stored, with the
+  /// growth of each array as std::vector grows it (at least doubling).
+  [[nodiscard]] std::size_t bytes(std::size_t entries = 0, std::size_t beliefs = 0) const noexcept {
+    auto grown = [](std::size_t size, std::size_t capacity, std::size_t more) {
+      return size + more <= capacity ? capacity : std::max(2 * capacity, size + more);
+    };
+    const std::size_t e = grown(states_.size(), states_.capacity(), entries);
+    const std::size_t b = grown(hashes_.size(), hashes_.capacity(), beliefs);
+    const std::size_t slots = 2 * (hashes_.size() + beliefs) > slots_.size() ? 4 * slots_.size() : slots_.size();
+    return e * (sizeof(state_index) + sizeof(real)) + (b + 1) * sizeof(std::uint64_t) * 2 + b * sizeof(std::uint32_t) +
+           slots * sizeof(std::uint32_t);
   }
 
   /// The stored belief k into `out`.
@@ -135,6 +149,16 @@ class belief_store {
     slots_[slot] = static_cast<std::uint32_t>(k + 1);
     if (2 * hashes_.size() > slots_.size()) grow();
     return {k, false};
+  }
+
+  /// The index of `b` if it is stored.
+  [[nodiscard]] std::optional<std::size_t> find(const belief& b, std::uint32_t vector) const {
+    const std::uint64_t h = hash(b, vector);
+    for (std::size_t slot = h & (slots_.size() - 1); slots_[slot] != 0; slot = (slot + 1) & (slots_.size() - 1)) {
+      const std::size_t k = slots_[slot] - 1;
+      if (hashes_[k] == h && equal(k, b, vector)) return k;
+    }
+    return std::nullopt;
   }
 
   static constexpr std::uint32_t no_vector = std::numeric_limits<std::uint32_t>::max();
@@ -205,6 +229,7 @@ template <Pomdp M>
   detail::belief_store store(options.merge_tolerance);
   std::vector<real> mass;
   std::vector<std::uint32_t> expanded_as;  // stored belief -> controller node, or `none`
+  std::vector<std::uint64_t> incoming;     // stored open belief -> product entries from expanded rows into it
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   struct edge {
     std::uint32_t from;
@@ -220,24 +245,32 @@ template <Pomdp M>
 
   belief_exploration out;
   belief current;
-  auto add = [&](const belief& b, real reach) {
-    const std::uint32_t vector = vector_in_key ? static_cast<std::uint32_t>(policy.best(b)) : detail::belief_store::no_vector;
+  auto add = [&](const belief& b, real reach, std::uint32_t vector) {
     const auto [k, found] = store.find_or_add(b, vector);
-    if (!found) mass.push_back(0.0), expanded_as.push_back(none);
+    if (!found) mass.push_back(0.0), expanded_as.push_back(none), incoming.push_back(0);
     if (expanded_as[k] == none) {
       mass[k] += reach;
       if (options.order == exploration_order::most_probable_first) heap.emplace(mass[k], static_cast<std::uint32_t>(k));
     }
     return std::pair{static_cast<std::uint32_t>(k), found};
   };
-  add(initial_belief(m), 1.0);
+  {
+    const belief b0 = initial_belief(m);
+    add(b0, 1.0, vector_in_key ? static_cast<std::uint32_t>(policy.best(b0)) : detail::belief_store::no_vector);
+  }
 
   belief_updater<M> updater(m);
   std::vector<belief_successor> successors;
-  auto estimate = [&](std::size_t pairs, std::size_t transitions) {
-    return store.bytes() + mass.capacity() * sizeof(real) + expanded_as.capacity() * sizeof(std::uint32_t) +
-           edges.capacity() * sizeof(edge) + heap.size() * sizeof(queued) + pairs * options.product_bytes_per_state +
-           transitions * options.product_bytes_per_transition;
+  std::vector<std::uint32_t> slot_of(m.num_observations(), 0), vectors(m.num_observations(), 0);
+  std::vector<unsigned char> closed;
+  std::vector<std::size_t> entries;
+  constexpr std::size_t lumped_per_pair = 2;  // frontier targets of one pair: target and non-target classes
+  // `entries` and `beliefs`: what the expansion being weighed would store (its successors, at most).
+  auto estimate = [&](std::size_t pairs, std::size_t transitions, std::size_t entries = 0, std::size_t beliefs = 0) {
+    const std::size_t per_belief = std::max(mass.capacity(), mass.size() + beliefs);
+    return store.bytes(entries, beliefs) + per_belief * (sizeof(real) + sizeof(std::uint32_t) + sizeof(std::uint64_t)) +
+           std::max(edges.capacity(), 2 * (edges.size() + beliefs)) * sizeof(edge) + (heap.size() + beliefs) * sizeof(queued) +
+           pairs * options.product_bytes_per_state + transitions * options.product_bytes_per_transition;
   };
   out.stop = exploration_stop::complete;
   for (;;) {
@@ -264,27 +297,53 @@ template <Pomdp M>
     store.load(k, current);
     const std::size_t best = policy.best(current);
     const action_index a = policy.vectors()[best].action;
-    // The product pairs and transitions this expansion adds (exact: the pairs at a node are its support).
-    std::size_t transitions = 0;
+    updater.successors(current, a, successors);
+    // The product transitions this expansion adds, before merging equal targets: entries into
+    // beliefs already expanded (or into this one) count one each; entries into beliefs still open
+    // are lumped with the frontier (at most `lumped_per_pair` per pair) until those are expanded,
+    // when the entries recorded for them (`incoming`) are added.
+    closed.assign(successors.size(), 0);
+    entries.assign(successors.size(), 0);
+    for (std::size_t j = 0; j < successors.size(); ++j) {
+      slot_of[successors[j].observation] = static_cast<std::uint32_t>(j);
+      const std::uint32_t v = vector_in_key ? static_cast<std::uint32_t>(policy.best(successors[j].next))
+                                            : detail::belief_store::no_vector;
+      const auto found = store.find(successors[j].next, v);
+      vectors[j] = v;
+      closed[j] = found && (*found == k || expanded_as[*found] != none) ? 1 : 0;
+    }
+    std::size_t row = 0;
     for (auto [s, p] : current)
       for (auto [next, t] : m.transition(s, a))
-        if (t > 0.0) transitions += m.observation(a, next).size();
+        if (t > 0.0)
+          for (auto [o, q] : m.observation(a, next))
+            if (q > 0.0) {
+              const std::uint32_t j = slot_of[o];
+              if (closed[j]) ++row;
+              else ++entries[j];
+            }
+    const std::size_t transitions = incoming[k] + row + lumped_per_pair * current.size();
+    std::size_t new_entries = 0;
+    for (std::size_t j = 0; j < successors.size(); ++j) new_entries += successors[j].next.size();
     if (options.max_memory_bytes != 0 && out.expanded > 0 &&
-        estimate(out.product_pairs + current.size(), out.product_transitions + transitions) > options.max_memory_bytes) {
+        estimate(out.product_pairs + current.size(), out.product_transitions + transitions, new_entries,
+                 successors.size()) > options.max_memory_bytes) {
       out.stop = exploration_stop::memory;
       break;
     }
     const auto node = static_cast<std::uint32_t>(actions.size());
     expanded_as[k] = node;
+    incoming[k] = 0;
     actions.push_back(a);
     ++out.expanded;
     out.product_pairs += current.size();
     out.product_transitions += transitions;
-    updater.successors(current, a, successors);
     const real reach = mass[k];
-    for (auto& s : successors) {
-      const auto [to, found] = add(s.next, reach * s.probability);
+    for (std::size_t j = 0; j < successors.size(); ++j) {
+      auto& s = successors[j];
+      const auto [to, found] = add(s.next, reach * s.probability, vectors[j]);
       out.merged += found ? 1 : 0;
+      if (!closed[j]) incoming[to] += entries[j];
       edges.push_back({node, s.observation, to});
     }
   }

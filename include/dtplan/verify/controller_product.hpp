@@ -25,6 +25,8 @@
 #include <dtplan/model/sparse_dtmc.hpp>
 #include <dtplan/policy/finite_state_controller.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -107,19 +109,23 @@ template <Pomdp M>
 
   // Pairs at open nodes are absorbing, so two of them with the same labels (and the same frontier
   // mark) are bisimilar: each such class is one state, which keeps the product near the size of its
-  // explored part however wide the frontier is.
+  // explored part however wide the frontier is. The class depends on the model state only, so it is
+  // found once per state.
   std::unordered_map<std::string, state_index> sinks;
+  constexpr state_index no_sink = std::numeric_limits<state_index>::max();
+  std::vector<state_index> sink_of(m.num_states(), no_sink);
   auto frontier_sink = [&](state_index s, controller_node n) {
+    if (sink_of[s] != no_sink) return sink_of[s];
     std::string signature(labels.size() + 1, '0');
     for (std::size_t k = 0; k < labels.size(); ++k)
       if (labels[k].second.contains(s)) signature[k] = '1';
     if (options.frontier_filter.size() == 0 || options.frontier_filter.contains(s)) signature.back() = '1';
     if (options.frontier_per_state) signature += std::to_string(s);
     const auto it = sinks.find(signature);
-    if (it != sinks.end()) return it->second;
+    if (it != sinks.end()) return sink_of[s] = it->second;
     const state_index i = find_or_add(s, n);
     sinks.emplace(std::move(signature), i);
-    return i;
+    return sink_of[s] = i;
   };
 
   const sparse_distribution& start = options.initial.empty() ? m.initial_belief() : options.initial;
@@ -128,24 +134,27 @@ template <Pomdp M>
     if (p > 0.0) initial.add(find_or_add(s, controller.initial()), p);
   initial.normalise();
 
-  // Rows are collected per product state in discovery order, then handed to the builder.
-  struct entry {
-    state_index from, to;
-    real p;
-  };
-  std::vector<entry> transitions;
+  // Rows in discovery order, straight into CSR arrays: each row's entries (one per successor state
+  // and observation) are merged by target before they are stored, so the buffers hold the chain's
+  // transitions and no more.
+  std::vector<nnz_index> offsets{0};
+  std::vector<state_index> columns;
+  std::vector<real> probabilities;
   std::vector<real> rewards;
+  bool any_reward = false;
   std::vector<std::pair<state_index, real>> row;
   for (state_index i = 0; i < out.states.size(); ++i) {
     const auto [s, n] = out.states[i];
     if (controller.is_open(n)) {
-      transitions.push_back({i, i, 1.0});
+      columns.push_back(i), probabilities.push_back(1.0), offsets.push_back(columns.size());
       rewards.push_back(0.0);
       ++out.frontier_states;
       continue;
     }
     const action_index a = controller.action(n);
     rewards.push_back(m.reward(s, a));
+    any_reward = any_reward || rewards.back() != 0.0;
+    row.clear();
     for (auto [next, t] : m.transition(s, a)) {
       if (!(t > 0.0)) continue;
       for (auto [o, q] : m.observation(a, next)) {
@@ -156,28 +165,44 @@ template <Pomdp M>
                                   std::to_string(o) + ", which can follow action " + std::to_string(a) + " from state " +
                                   std::to_string(s),
                        .hint = "give the node an edge for every observation it can see, or mark it open"});
-        transitions.push_back({i, controller.is_open(*to) ? frontier_sink(next, *to) : find_or_add(next, *to), t * q});
+        row.emplace_back(controller.is_open(*to) ? frontier_sink(next, *to) : find_or_add(next, *to), t * q);
       }
     }
+    std::sort(row.begin(), row.end());
+    real sum = 0.0;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      sum += row[k].second;
+      if (k > 0 && row[k].first == columns.back() && columns.size() > offsets.back()) {
+        probabilities.back() += row[k].second;
+      } else {
+        columns.push_back(row[k].first);
+        probabilities.push_back(row[k].second);
+      }
+    }
+    if (!(std::abs(sum - 1.0) <= 1e-6))
+      throw error({.message = "product state " + std::to_string(i) + " (model state " + std::to_string(s) + ", node " +
+                              std::to_string(n) + ") has outgoing probability " + std::to_string(sum),
+                   .expected = "1 (the model's T and O rows each summing to one)",
+                   .hint = "check the model with dtplan info"});
+    offsets.push_back(columns.size());
   }
 
   const auto size = static_cast<state_index>(out.states.size());
-  sparse_dtmc_builder builder(size, 1e-6);
-  for (const auto& e : transitions) builder.add_transition(e.from, e.to, e.p);
-  builder.declare_label("init");
-  for (auto [i, p] : initial) builder.add_label("init", i);
-  builder.declare_label(options.frontier_label);
-  for (const auto& [name, set] : labels) builder.declare_label(name);
+  std::vector<std::pair<std::string, state_set>> product_labels;
+  product_labels.emplace_back("init", state_set(size));
+  for (auto [i, p] : initial) product_labels.back().second.insert(i);
+  product_labels.emplace_back(options.frontier_label, state_set(size));
+  for (const auto& [name, set] : labels) product_labels.emplace_back(name, state_set(size));
   for (state_index i = 0; i < size; ++i) {
     const auto [s, n] = out.states[i];
     if (controller.is_open(n) && (options.frontier_filter.size() == 0 || options.frontier_filter.contains(s)))
-      builder.add_label(options.frontier_label, i);
-    for (const auto& [name, set] : labels)
-      if (set.contains(s)) builder.add_label(name, i);
-    if (rewards[i] != 0.0) builder.set_state_reward(i, rewards[i]);
+      product_labels[1].second.insert(i);
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (labels[k].second.contains(s)) product_labels[k + 2].second.insert(i);
   }
-  builder.set_initial_distribution(std::move(initial));
-  out.dtmc = std::move(builder).build();
+  if (!any_reward) rewards.clear();
+  out.dtmc = sparse_dtmc(size, std::move(offsets), std::move(columns), std::move(probabilities), std::move(initial),
+                         std::move(product_labels), std::move(rewards));
   return out;
 }
 
