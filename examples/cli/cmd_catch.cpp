@@ -28,8 +28,12 @@
 // A configuration of the authors' protocol ("protocol": "authors") runs their pipeline instead
 // (catch_authors.hpp): their planner's ties, their simulator, the chain their model checker was
 // given (NAME.authors.pm), under the same keys plus "protocol" and "authors_chains".
-// POMDP configurations stop after solve: their policies act on beliefs (check and simulate
-// are null). Progress lines go to stderr. Exit status 0 (1 when the final policy is unsafe
+// POMDP configurations: after solve, NAME.labels (the task's unsafe, goal and end states,
+// problems/catch_labels.hpp) and the policy itself checked for P=? [ F "unsafe" ] by belief
+// exploration (verify/check_policy.hpp, --check-budget beliefs, default 100000): p_collision and
+// p_collision_error are the midpoint and half-width of the sound bounds p_collision_lower and
+// p_collision_upper, and "policy_check" holds the exploration's figures; the state simulator and
+// the DTMC keys (dtmc_states, ...) stay null (a POMDP policy acts on beliefs). Progress lines go to stderr. Exit status 0 (1 when the final policy is unsafe
 // beyond ε: nothing repaired it, or no policy can meet ε), 2 on bad input.
 #include "catch_authors.hpp"
 #include "catch_safety.hpp"
@@ -43,12 +47,15 @@
 #include <dtplan/io/prism.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/catch_factored.hpp>
+#include <dtplan/problems/catch_labels.hpp>
 #include <dtplan/problems/catch_task.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 #include <dtplan/verify/check.hpp>
+#include <dtplan/verify/check_policy.hpp>
 #include <dtplan/verify/counterexample.hpp>
 #include <dtplan/verify/induced_dtmc.hpp>
+#include <dtplan/verify/pctl_parser.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -70,6 +77,7 @@ namespace fs = std::filesystem;
 struct catch_request {
   std::string config, out = "out", agent = "grid", model_files = "all";
   std::size_t episodes = 1000, steps = 0, repair_iterations = 10;  // steps 0: 30, or 1000 for the authors' protocol
+  std::size_t check_budget = 100'000;  // POMDP: beliefs expanded by the policy check
   std::uint64_t seed = 1;
   double epsilon = 0.05, timeout_s = 60.0, precision = 1e-3;
   bool json = false, no_repair = false;
@@ -271,7 +279,8 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   return status;
 }
 
-int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& base, nlohmann::json& report) {
+int run_pomdp(const catch_request& req, const sparse_pomdp& p, const state_labels& labels, const fs::path& base,
+              nlohmann::json& report) {
   stage("solve", "SARSOP-like point-based solver, precision " + std::to_string(req.precision) + ", timeout " +
                      std::to_string(req.timeout_s) + " s");
   // Every trial's bounds go to NAME.bounds.csv (the solver's own progress reports, interval 0);
@@ -303,10 +312,36 @@ int run_pomdp(const catch_request& req, const sparse_pomdp& p, const fs::path& b
                       {"upper", r.upper}, {"trials", r.iterations}, {"alpha_vectors", r.policy.size()}};
   std::fprintf(stderr, "[catch] solve: %s, bounds [%.6g, %.6g] in %.3f s\n", std::string(to_string(r.status)).c_str(),
                r.lower, r.upper, r.time_s);
-  for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median", "p_collision",
-                          "dtmc_states", "dtmc_transitions", "check_time_s"})
+  for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median",
+                          "dtmc_states", "dtmc_transitions"})
     report[key] = nullptr;
-  report["note"] = "a POMDP policy acts on beliefs: the induced-DTMC check and the state simulator apply to MDP policies";
+  // The policy as the agent runs it (belief updates, best vector), checked on its belief chain.
+  stage("check", "P=? [ F \"unsafe\" ] under the POMDP policy, belief exploration up to " +
+                     std::to_string(req.check_budget) + " beliefs");
+  const policy_check_result c =
+      check_policy(p, r.policy, pctl::parse("P=? [ F \"unsafe\" ]"), labels, {.budget = req.check_budget});
+  report["p_collision"] = c.value;
+  report["p_collision_error"] = c.error_bound;
+  report["p_collision_lower"] = c.lower;
+  report["p_collision_upper"] = c.upper;
+  report["check_time_s"] = c.time_s;
+  report["labels_file"] = base.filename().string() + ".labels";
+  report["policy_check"] = {{"property", "P=? [ F \"unsafe\" ]"},
+                            {"method", "belief exploration (check_policy)"},
+                            {"budget", req.check_budget},
+                            {"explored_beliefs", c.explored_beliefs},
+                            {"frontier_beliefs", c.frontier_beliefs},
+                            {"product_states", c.product_states},
+                            {"product_transitions", c.product_transitions},
+                            {"complete", c.complete},
+                            {"stop", to_string(c.stop)},
+                            {"memory_bytes", c.memory_bytes},
+                            {"status", to_string(c.status)},
+                            {"time_s", c.time_s}};
+  std::fprintf(stderr, "[catch] check: P(F unsafe) in [%.6g, %.6g], %zu beliefs explored, %zu on the frontier (%.3f s)\n",
+               c.lower, c.upper, c.explored_beliefs, c.frontier_beliefs, c.time_s);
+  report["note"] = "a POMDP policy acts on beliefs: p_collision is bounded on its belief chain (policy_check); the "
+                   "state simulator and the induced DTMC apply to MDP policies";
   return cli::ok;
 }
 
@@ -343,7 +378,11 @@ int run(const catch_request& req) {
         write_pomdp(tables, fs::path(base.string() + ".pomdp"));
         write_pomdpx(tables, fs::path(base.string() + ".pomdpx"));
       }
-      status = run_pomdp(req, tables, base, report);
+      {
+        auto out = open_output(base.string() + ".labels");
+        write_catch_labels(out, task);
+      }
+      status = run_pomdp(req, tables, catch_labels(task), base, report);
     } else {
       report["observations"] = tables.num_states();  // full observability: one observation per state
       if (models) {
@@ -369,7 +408,12 @@ int run(const catch_request& req) {
     std::printf("%s: %zu states, %zu actions, %zu observations; generated in %.3f s, planned in %.3f s\n", name.c_str(),
                 report["states"].get<std::size_t>(), report["actions"].get<std::size_t>(),
                 report["observations"].get<std::size_t>(), num("domain_time_s"), num("policy_time_s"));
-    if (report["p_collision"].is_number())
+    if (report.contains("p_collision_lower"))
+      std::printf("P(collision) of the POMDP policy in [%.6g, %.6g] (%zu beliefs explored, %zu on the frontier, %.3f s)\n",
+                  num("p_collision_lower"), num("p_collision_upper"),
+                  report["policy_check"]["explored_beliefs"].get<std::size_t>(),
+                  report["policy_check"]["frontier_beliefs"].get<std::size_t>(), num("check_time_s"));
+    else if (report["p_collision"].is_number())
       std::printf("P(collision) = %.6g (DTMC %g states, %g transitions, %.3f s); simulated: catch %.4f, collision %s, "
                   "steps to catch mean %.3f, median %.1f\n",
                   num("p_collision"), num("dtmc_states"), num("dtmc_transitions"), num("check_time_s"),
@@ -398,6 +442,9 @@ const bool registered = dtplan::cli::register_command(
                        "Figure 7a: P(collision within k steps) for k = 1..K (default 30; 1000 for the authors' protocol)");
        cmd->add_option("--timeout", r->timeout_s, "POMDP: solver time limit in seconds (default 60)");
        cmd->add_option("--precision", r->precision, "POMDP: target bound gap (default 1e-3)");
+       cmd->add_option("--check-budget", r->check_budget,
+                       "POMDP: beliefs the policy check expands at most (default 100000)")
+           ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000'000}));
        cmd->add_option("--repair-iterations", r->repair_iterations,
                        "unsafe policy: rounds of the repair loop before constrained synthesis (default 10)");
        cmd->add_flag("--no-repair", r->no_repair, "unsafe policy: report it (exit 1) without repair or synthesis");

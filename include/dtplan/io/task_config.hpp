@@ -41,7 +41,9 @@
 /// Trajectory types: `line` (start, direction, velocity, samples), `ellipse` (centre,
 /// semi_axes [a, b], u, v, start_angle, angle_step, samples) and `polyline` (points, samples).
 /// `distance_scale` 0 means the diagonal of the workspace box in the chosen norm. `observation`
-/// is used by `"model": "pomdp"` only.
+/// is used by `"model": "pomdp"` only: the hand sensed with Gaussian error (mu, sigma in grid steps
+/// over `neighbours` cells) and, optionally, the ball's sample too (`sample_sigma` in samples over
+/// `sample_neighbours` samples; default 0 and 1: seen exactly), see model/task_pomdp.hpp.
 #include <dtplan/core/error.hpp>
 #include <dtplan/io/detail_text.hpp>
 #include <dtplan/space/box.hpp>
@@ -124,6 +126,8 @@ struct task_config {
     real mu = 0.0;
     real sigma = 1.0;
     std::size_t neighbours = 7;
+    real sample_sigma = 0.0;            ///< the ball sample sensed with noise (samples; 0: exactly)
+    std::size_t sample_neighbours = 1;  ///< over this many nearest samples
   };
   struct simulator_values {
     bool noise_given = false;  ///< /simulator/noise present: else the model's σ · metres per sample
@@ -436,10 +440,12 @@ inline void read_config_body(const json& root, task_config& c, const config_read
     r.number(*k, "sigma", "/check", c.check.sigma, 0.0, 1000.0, true);
   }
   if (const json* o = config_reader::find(root, "observation")) {
-    r.object(*o, "/observation", {"mu", "sigma", "neighbours"});
+    r.object(*o, "/observation", {"mu", "sigma", "neighbours", "sample_sigma", "sample_neighbours"});
     r.number(*o, "mu", "/observation", c.observation.mu, -1000.0, 1000.0);
     r.number(*o, "sigma", "/observation", c.observation.sigma, 0.0, 1000.0);
     r.count(*o, "neighbours", "/observation", c.observation.neighbours, 1, 64);
+    r.number(*o, "sample_sigma", "/observation", c.observation.sample_sigma, 0.0, 1000.0);
+    r.count(*o, "sample_neighbours", "/observation", c.observation.sample_neighbours, 1, 64);
   }
 }
 

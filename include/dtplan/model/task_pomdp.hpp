@@ -12,11 +12,19 @@
 /// The start belief b0 is the observation model around the start state, O(· | s0) read as a
 /// distribution over states: the robot's first sensing of where it is.
 ///
+/// The ball's sample may be sensed with noise too (`sample_sigma` > 0 and `sample_neighbours` > 1,
+/// for a moving ball): the sensed sample is then one of the `sample_neighbours` samples nearest to
+/// the true one (by |k′ − k|, ties to the lower sample), weighted by exp(−(k′ − k)² / 2σ_k²),
+/// independently of the hand's error; O(o | a, s′) is the product of the two weights over the
+/// states (hand cell, grasp, sensed sample) that exist, renormalised. With the default (σ_k 0, one
+/// sample) the sample is seen exactly, as the paper's POMDP sees it.
+///
 /// The workspace must be a grid (`cell_of`, `index_of`, `count` as `uniform_grid<3>` has).
 /// Complexity: `observation` O(r³ log r³) for the search cube of half-width r ≈ neighbours^(1/3).
 #include <dtplan/model/task_mdp.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -27,6 +35,8 @@ struct observation_noise {
   real mu = 0.0;
   real sigma = 1.0;
   std::size_t neighbours = 7;  ///< the state and its 6 face neighbours: symmetric on a 3-D grid
+  real sample_sigma = 0.0;             ///< σ of the sensed ball sample, in samples (0: seen exactly)
+  std::size_t sample_neighbours = 1;   ///< samples the sensed one is drawn from (1: seen exactly)
 };
 
 template <TaskConfig C>
@@ -36,7 +46,8 @@ class pomdp {
   using parameters = typename mdp_type::parameters;
   using distribution_type = small_distribution<64>;
 
-  /// Throws `error` as `mdp<C>` does, and for σ < 0 or a neighbour count outside 1..64.
+  /// Throws `error` as `mdp<C>` does, for σ < 0 or a neighbour count outside 1..64, and when the
+  /// hand's and the sample's neighbour counts together exceed 64 outcomes.
   pomdp(parameters p, observation_noise obs) : mdp_(std::move(p)), obs_(obs) {
     if (!(obs_.sigma >= 0.0) || !std::isfinite(obs_.sigma) || !std::isfinite(obs_.mu))
       throw error({.message = "invalid observation noise", .expected = "finite mu and sigma >= 0",
@@ -45,6 +56,13 @@ class pomdp {
       throw error({.message = "invalid observation neighbour count",
                    .expected = "1 to " + std::to_string(distribution_type::capacity),
                    .found = std::to_string(obs_.neighbours)});
+    if (!(obs_.sample_sigma >= 0.0) || !std::isfinite(obs_.sample_sigma) || obs_.sample_neighbours == 0 ||
+        obs_.neighbours * obs_.sample_neighbours > distribution_type::capacity)
+      throw error({.message = "invalid observation noise of the ball sample",
+                   .expected = "sample_sigma >= 0 and 1 <= sample_neighbours, with neighbours x sample_neighbours <= " +
+                               std::to_string(distribution_type::capacity),
+                   .found = "sample_sigma " + std::to_string(obs_.sample_sigma) + ", sample_neighbours " +
+                            std::to_string(obs_.sample_neighbours) + ", neighbours " + std::to_string(obs_.neighbours)});
   }
 
   [[nodiscard]] const mdp_type& underlying() const noexcept { return mdp_; }
@@ -73,7 +91,44 @@ class pomdp {
   [[nodiscard]] distribution_type observation(action_index, state_index next) const { return sensed(next); }
 
  private:
+  [[nodiscard]] bool sample_noisy() const noexcept {
+    return obs_.sample_sigma > 0.0 && obs_.sample_neighbours > 1 && mdp_.num_samples() > 1;
+  }
+
   [[nodiscard]] distribution_type sensed(state_index s) const {
+    if (!sample_noisy()) return sensed_hand(s);
+    const distribution_type hand = sensed_hand(s);
+    const auto q = mdp_.decode(s);
+    // The sample_neighbours samples nearest to q.sample, ties to the lower one.
+    const auto samples = static_cast<long long>(mdp_.num_samples());
+    const auto k = static_cast<long long>(q.sample);
+    std::array<long long, distribution_type::capacity> ks{};
+    std::size_t count = 0;
+    ks[count++] = k;
+    for (long long d = 1; count < obs_.sample_neighbours && d < samples; ++d)
+      for (long long j : {k - d, k + d})
+        if (j >= 0 && j < samples && count < obs_.sample_neighbours) ks[count++] = j;
+    distribution_type out;
+    real total = 0.0;
+    std::array<std::pair<state_index, real>, distribution_type::capacity> entries{};
+    std::size_t n = 0;
+    for (auto [h, w] : hand) {
+      const std::size_t cell = mdp_.decode(h).cell;
+      for (std::size_t i = 0; i < count; ++i) {
+        const real z = static_cast<real>(ks[i] - k) / obs_.sample_sigma;
+        const real v = w * std::exp(-0.5 * z * z);
+        if (!(v > 0.0)) continue;
+        if (auto t = mdp_.index_of(cell, q.grasp, static_cast<std::size_t>(ks[i]))) {
+          entries[n++] = {*t, v};
+          total += v;
+        }
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) out.add(entries[i].first, entries[i].second / total);
+    return out;
+  }
+
+  [[nodiscard]] distribution_type sensed_hand(state_index s) const {
     distribution_type out;  // the one return value (NRVO)
     if (obs_.sigma == 0.0 || obs_.neighbours == 1) {
       out.add(s, 1.0);

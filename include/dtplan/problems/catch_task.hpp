@@ -318,7 +318,9 @@ decltype(auto) with_composed_task(const task_config& c, const uniform_grid<3>& w
       if (c.model == "pomdp")
         return std::forward<F>(f)(pomdp<task>(std::move(p), observation_noise{.mu = c.observation.mu,
                                                                               .sigma = c.observation.sigma,
-                                                                              .neighbours = c.observation.neighbours}));
+                                                                              .neighbours = c.observation.neighbours,
+                                                                              .sample_sigma = c.observation.sample_sigma,
+                                                                              .sample_neighbours = c.observation.sample_neighbours}));
     }
     return std::forward<F>(f)(mdp<task>(std::move(p)));
   } catch (const error& e) {
