@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The MPI back end's tables from benchmarks/distributed/run.sh's output, and the paper estimate of a 10^9-state
-catch-task solve on 64 ranks of 24 GB.   estimate.py OUT_DIR   (reads scaling.jsonl, halo.jsonl; prints markdown)
+catch-task solve on 64 ranks of 24 GB.   estimate.py OUT_DIR [SCALING.jsonl]   (reads scaling.jsonl or the file
+named, and halo.jsonl; prints markdown)
 
 Strong scaling: per case and rank count, the run with the least solve time of the repetitions (the machine is
 shared: the least-disturbed run), its communication share, and every run's time for the spread.
@@ -22,7 +23,8 @@ import sys
 from collections import defaultdict
 
 out = sys.argv[1]
-runs = [json.loads(l) for l in open(f"{out}/scaling.jsonl") if l.strip()]
+scaling = sys.argv[2] if len(sys.argv) > 2 else "scaling.jsonl"
+runs = [json.loads(l) for l in open(f"{out}/{scaling}") if l.strip()]
 halo = [json.loads(l) for l in open(f"{out}/halo.jsonl") if l.strip()]
 
 print("### Strong scaling, 1 -> 2 ranks (this 2-core machine, shared with two other engineers' builds)\n")
