@@ -430,6 +430,7 @@ class block_checker {
 
 /// Checks `property` over the ranks of `comm`; `d` is this rank's block. Collective. Throws
 /// `unsupported_property` (on every rank, before communicating) for properties outside the supported set.
+/// `R` operators read the block's reward structures (given to `distribute`), not `options.rewards`.
 [[nodiscard]] inline check_block_result check(const communicator& comm, const local_dtmc& d, const pctl::property& property,
                                               const verify_options& options = {}) {
   if (!property.formula) throw error("empty property");
