@@ -72,7 +72,8 @@ TEST_CASE("the memory cap stops the exploration cleanly, with bounds that still 
     CAPTURE(cap);
     const auto capped = check_policy(m, policy, eaten, labels, {.max_memory_bytes = cap});
     CHECK(capped.memory_bytes <= std::max(cap, full.memory_bytes));
-    if (capped.stop == exploration_stop::memory) CHECK(capped.memory_bytes <= cap);
+    // Within the cap once it stopped there, unless b0 alone (always expanded) is over it.
+    if (capped.stop == exploration_stop::memory && capped.explored_beliefs > 1) CHECK(capped.memory_bytes <= cap);
     CHECK(capped.lower <= eaten_exact + 1e-9);
     CHECK(capped.upper >= eaten_exact - 1e-9);
     const auto same = check_policy(m, policy, eaten, labels, {.budget = capped.explored_beliefs});
