@@ -1,5 +1,5 @@
 // paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub|both] [--pomdp-timeout S]
-//              [--bounds-model M.pomdp]...
+//              [--bounds-model M.pomdp]... [--pomdp-checks-only]
 //
 // The paper's Figure 6 and Figure 7 reproduced: every Figure 6 row (examples/icub_catch/
 // configs/fig6_*.json) generated, planned and simulated, printed beside the paper's figures
@@ -18,6 +18,12 @@
 // DIR/fig6_pomdp_static.bounds.csv, and of each --bounds-model file as DIR/STEM.bounds.csv, for
 // scripts/plot_pomdp_bounds.py. Not a Google Benchmark: one run, wall-clock seconds.
 //
+// Then the POMDP policies checked (fig6_pomdp_static_arm, fig6_pomdp_moving_arm: the human arm, the
+// hand sensed with noise, and for the moving ball its sample too): each SARSOP-like policy's
+// P(F unsafe) bounded on its belief chain (verify/check_policy.hpp) beside the MDP policy of the
+// same task, in paper_tables.json under "pomdp_policy_checks"; --pomdp-checks-only runs this part
+// alone and writes DIR/pomdp_checks.json.
+//
 // First, the authors' protocol (configs authors_*.json, problems/authors_protocol.hpp) against
 // the paper number for number: states, actions, steps to catch as their simulator counted them,
 // the chain their model checker was given (PRISM's count of its (s, f) pairs, P(F f)) and its
@@ -27,13 +33,16 @@
 #include <dtplan/io/task_config.hpp>
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/problems/authors_protocol.hpp>
+#include <dtplan/problems/catch_labels.hpp>
 #include <dtplan/problems/catch_task.hpp>
 #include <dtplan/sim.hpp>
 #include <dtplan/solver/sarsop.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 #include <dtplan/verify/check.hpp>
+#include <dtplan/verify/check_policy.hpp>
 #include <dtplan/verify/constrained.hpp>
 #include <dtplan/verify/induced_dtmc.hpp>
+#include <dtplan/verify/pctl_parser.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -244,6 +253,71 @@ std::string machine() {
   return std::string(date) + ", " + cpu + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
 }
 
+// The POMDP policies checked (issue 17): for each POMDP configuration with the human arm, the
+// SARSOP-like policy (gap 1e-3 within the POMDP timeout) checked for P(F unsafe) as the agent
+// runs it (verify/check_policy.hpp: belief exploration up to 10^5 beliefs, sound lower and upper
+// bounds), beside the MDP policy of the same task fully observed (value iteration, ε = 1e-6, its
+// induced chain). Configurations absent from DIR are skipped with a line saying so.
+const char* const pomdp_check_rows[][2] = {
+    {"fig6_pomdp_static_arm", "POMDP static ball + arm (hand sensed, sigma 1)"},
+    {"fig6_pomdp_moving_arm", "POMDP moving ball + arm (hand and ball sample sensed)"},
+};
+
+nlohmann::json print_pomdp_checks(const fs::path& dir, double pomdp_timeout) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::printf("\nPOMDP policies checked: P(F unsafe) of the SARSOP-like policy on its belief chain (sound bounds, 10^5 "
+              "beliefs) beside the MDP policy of the same task\n%-52s %6s %6s | %8s %10s %10s | %10s %10s %8s %8s | %9s\n",
+              "row", "states", "obs", "plan s", "L(b0)", "U(b0)", "P lower", "P upper", "beliefs", "check s", "MDP P");
+  for (const auto& [file, label] : pomdp_check_rows) {
+    const fs::path path = dir / (std::string(file) + ".json");
+    if (!fs::exists(path)) {
+      std::printf("%-52s skipped: %s not found\n", label, path.string().c_str());
+      continue;
+    }
+    std::fprintf(stderr, "[paper_tables] %s\n", file);
+    const task_config c = read_task_config(path);
+    with_task(c, [&](const auto& task) {
+      using task_type = std::decay_t<decltype(task)>;
+      if constexpr (Pomdp<task_type>) {
+        const sparse_pomdp m = materialise(task, {.names = true});
+        const point_based_result s = solve(sarsop{.precision = 1e-3, .timeout_s = pomdp_timeout}, m);
+        const state_labels labels = catch_labels(task);
+        const policy_check_result r = check_policy(m, s.policy, pctl::parse("P=? [ F \"unsafe\" ]"), labels, {.budget = 100'000});
+        const auto underlying = materialise(task.underlying());
+        const mdp_solution vi = solve(value_iteration{.epsilon = 1e-6}, underlying);
+        auto chain = induce(underlying, vi.policy);
+        chain.add_label("unsafe", labels[0].second);
+        const real mdp_unsafe = check(chain, "P=? [ F \"unsafe\" ]").value;
+        std::printf("%-52s %6zu %6zu | %8.2f %10.6g %10.6g | %10.6g %10.6g %8zu %8.2f | %9.6g\n", label, m.num_states(),
+                    m.num_observations(), s.time_s, s.lower, s.upper, r.lower, r.upper, r.explored_beliefs, r.time_s,
+                    mdp_unsafe);
+        rows.push_back({{"row", file},
+                        {"label", label},
+                        {"states", m.num_states()},
+                        {"observations", m.num_observations()},
+                        {"unsafe_states", labels[0].second.count()},
+                        {"policy_time_s", s.time_s},
+                        {"solver_status", std::string(to_string(s.status))},
+                        {"pomdp_bounds", {s.lower, s.upper}},
+                        {"alpha_vectors", s.policy.size()},
+                        {"p_unsafe_lower", r.lower},
+                        {"p_unsafe_upper", r.upper},
+                        {"explored_beliefs", r.explored_beliefs},
+                        {"frontier_beliefs", r.frontier_beliefs},
+                        {"product_states", r.product_states},
+                        {"product_transitions", r.product_transitions},
+                        {"check_complete", r.complete},
+                        {"check_time_s", r.time_s},
+                        {"mdp_p_unsafe", mdp_unsafe},
+                        {"mdp_policy_time_s", vi.time_s}});
+      } else {
+        std::printf("%-52s skipped: %s is not a POMDP configuration\n", label, path.string().c_str());
+      }
+    });
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -252,6 +326,7 @@ int main(int argc, char** argv) {
   std::string agent = "both";
   double pomdp_timeout = 60.0;
   std::vector<fs::path> bounds_models;
+  bool pomdp_checks_only = false;
   fs::path sarsop_summary = "benchmarks/results/2026-12-18/sarsop_factored/summary.tsv";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -268,9 +343,10 @@ int main(int argc, char** argv) {
     else if (a == "--pomdp-timeout") pomdp_timeout = std::stod(value());
     else if (a == "--bounds-model") bounds_models.emplace_back(value());
     else if (a == "--sarsop-results") sarsop_summary = value();
+    else if (a == "--pomdp-checks-only") pomdp_checks_only = true;
     else if (a == "--help" || a == "-h") {
       std::printf("paper_tables [CONFIG_DIR] [--out DIR] [--episodes N] [--agent grid|icub|both] [--pomdp-timeout S] "
-                  "[--bounds-model M.pomdp]... [--sarsop-results SUMMARY.tsv]\n");
+                  "[--bounds-model M.pomdp]... [--sarsop-results SUMMARY.tsv] [--pomdp-checks-only]\n");
       return 0;
     } else dir = a;
   }
@@ -280,6 +356,13 @@ int main(int argc, char** argv) {
   }
   fs::create_directories(out);
   try {
+    if (pomdp_checks_only) {
+      const nlohmann::json checks = print_pomdp_checks(dir, pomdp_timeout);
+      std::ofstream(out / "pomdp_checks.json") << nlohmann::json{{"machine", machine()}, {"pomdp_policy_checks", checks}}.dump(2)
+                                                << '\n';
+      std::printf("\nwritten: %s\n", (out / "pomdp_checks.json").string().c_str());
+      return 0;
+    }
     const nlohmann::json authors = run_authors_protocol(dir, out);
     std::map<std::string, measured> results;
     std::vector<arm_model> arms;
@@ -503,8 +586,9 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
     const nlohmann::json sarsop_rows = print_sarsop_factored(sarsop_summary);
+    const nlohmann::json pomdp_checks = print_pomdp_checks(dir, pomdp_timeout);
     nlohmann::json all{{"machine", machine()}, {"episodes", episodes}, {"agent", agent}, {"figure6", j6},
-                       {"sarsop_factored", sarsop_rows},
+                       {"sarsop_factored", sarsop_rows}, {"pomdp_policy_checks", pomdp_checks},
                        {"figure7_cross", cross}, {"figure7b", j7b}, {"tradeoff", jt}, {"authors", authors}};
     std::ofstream(out / "paper_tables.json") << all.dump(2) << '\n';
     for (const fs::path& model : bounds_models) {
