@@ -474,6 +474,7 @@ std::pair<product_options, std::optional<frontier_reward_bounds>> prepare_bounds
   if (property.formula->op != pctl::state_formula::kind::reward) return {frontier_options(m, property, labels, options), {}};
   product_options o = options;
   o.frontier_per_state = true;
+  o.frontier_filter = {};  // every open pair carries its interval (those are exact where the target is decided)
   return {std::move(o), reward_frontier(m, *property.formula, labels)};
 }
 
