@@ -253,11 +253,22 @@ void bind_solvers(py::module_& m) {
           "vectors",
           [](const alpha_vector_policy& p) {
             py::array_t<real> a({static_cast<py::ssize_t>(p.size()), static_cast<py::ssize_t>(p.num_states())});
-            for (std::size_t k = 0; k < p.size(); ++k)
-              std::copy(p.vectors()[k].values.begin(), p.vectors()[k].values.end(), a.mutable_data() + k * p.num_states());
+            for (std::size_t k = 0; k < p.size(); ++k) {
+              const auto& v = p.vectors()[k];
+              real* row = a.mutable_data() + k * p.num_states();
+              if (!p.slices() || v.observed_state == no_observed_state) {
+                std::copy(v.values.begin(), v.values.end(), row);
+                continue;
+              }
+              // A vector kept on one slice (mixed observability): its values there, the floor elsewhere.
+              std::fill(row, row + p.num_states(), p.off_slice_value());
+              const auto& members = p.slices()->members[v.observed_state];
+              for (std::size_t i = 0; i < members.size(); ++i) row[members[i]] = v.values[i];
+            }
             return a;
           },
-          "the alpha vectors as a (k, num_states) array (a copy)")
+          "the alpha vectors as a (k, num_states) array (a copy; a vector the solver kept on one slice of a "
+          "model with mixed observability is min R / (1 - discount) off it)")
       .def_property_readonly(
           "actions",
           [](const alpha_vector_policy& p) {

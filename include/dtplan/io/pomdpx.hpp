@@ -656,12 +656,30 @@ class pomdpx_reader {
     for (const auto& v : states_)
       if (v.fully_observed) o_radix.push_back(static_cast<std::uint32_t>(v.values.size()));
 
-    // Transitions, row s·|A| + a.
+    // Transitions, row s·|A| + a. Counted first (a row's non-zeros are the product of its factors'),
+    // so that the limit is checked before anything is allocated and the arrays are allocated once:
+    // growing them by doubling held up to twice RockSample_11_11's 4 M + 6.7 M non-zeros at the end.
+    std::vector<std::uint32_t> s, a, s2;
+    std::size_t t_total = 0, o_total = 0;
+    for (std::uint32_t x = 0; x < n; ++x) {
+      decode(x, states_, s);
+      for (std::uint32_t y = 0; y < na; ++y) {
+        decode(y, actions_, a);
+        std::size_t row = 1, obs = 1;
+        for (const table& t : transitions_) row *= t.rows[offset(t, t.dims.size() - 1, s, a, s)].size();
+        for (const table& t : obs_tables_) obs *= t.rows[offset(t, t.dims.size() - 1, s, a, s)].size();
+        t_total += row, o_total += obs;
+      }
+      if (t_total + o_total > 4 * options_.max_entries) break;
+    }
+    charge(t_total, "<StateTransitionFunction>");
+    charge(o_total, "<ObsFunction>");
     std::vector<nnz_index> offsets(std::size_t{n} * na + 1, 0);
     std::vector<state_index> columns;
     std::vector<real> probabilities;
+    columns.reserve(t_total);
+    probabilities.reserve(t_total);
     std::vector<real> rewards(std::size_t{n} * na, 0.0);
-    std::vector<std::uint32_t> s, a, s2;
     std::vector<const std::vector<weighted_index>*> factors(states_.size());
     std::vector<weighted_index> joint;
     for (std::uint32_t x = 0; x < n; ++x) {
@@ -673,7 +691,6 @@ class pomdpx_reader {
           factors[i] = &t.rows[offset(t, t.dims.size() - 1, s, a, s)];
         }
         product(factors, s_radix, joint);
-        charge(joint.size(), "<StateTransitionFunction>");
         const std::size_t row = std::size_t{x} * na + y;
         real reward = 0.0;
         for (const table& r : rewards_) {
@@ -700,6 +717,8 @@ class pomdpx_reader {
     std::vector<nnz_index> obs_offsets(std::size_t{na} * n + 1, 0);
     std::vector<observation_index> obs_columns;
     std::vector<real> obs_probabilities;
+    obs_columns.reserve(o_total);
+    obs_probabilities.reserve(o_total);
     std::vector<const std::vector<weighted_index>*> ofactors(o_radix.size());
     std::vector<std::vector<weighted_index>> observed(states_.size());
     for (std::uint32_t y = 0; y < na; ++y) {
@@ -717,7 +736,6 @@ class pomdpx_reader {
             ofactors[k++] = &observed[i];
           }
         product(ofactors, o_radix, joint);
-        charge(joint.size(), "<ObsFunction>");
         for (const auto& [o, p] : joint) {
           obs_columns.push_back(o);
           obs_probabilities.push_back(p);
