@@ -54,9 +54,11 @@ using namespace dtplan;
 
 constexpr int exit_undecided = 3;  // as dtplan check
 
-sparse_pomdp read_pomdp_model(const std::string& path) {
-  auto model = read_model(path);
-  if (auto* m = std::get_if<sparse_pomdp>(&model)) return std::move(*m);
+// A POMDPX model keeps its observed variables' slices, so that an APPL MOMDP policy of it acts on the flat model.
+sparse_pomdp read_pomdp_model(const std::string& path, std::shared_ptr<const state_slices>& slices) {
+  auto read = read_model_with_slices(path);
+  slices = read.slices;
+  if (auto* m = std::get_if<sparse_pomdp>(&read.model)) return std::move(*m);
   throw error({.message = "not a POMDP", .where = {path}, .expected = "a .pomdp or .pomdpx model",
                .hint = "policies of an MDP are checked with dtplan check --model M --policy P"});
 }
@@ -86,8 +88,9 @@ struct graph_request {
 };
 
 int run_graph(const graph_request& req) {
-  const sparse_pomdp m = read_pomdp_model(req.model);
-  const alpha_vector_policy policy = read_appl_policy(req.policy);
+  std::shared_ptr<const state_slices> slices;
+  const sparse_pomdp m = read_pomdp_model(req.model, slices);
+  const alpha_vector_policy policy = read_appl_policy_for(req.policy, m, slices);
   policy_graph_options options{.merge_tolerance = req.tolerance};
   if (req.depth) options.max_depth = *req.depth;
   if (req.max_beliefs) options.max_beliefs = *req.max_beliefs;
@@ -160,7 +163,8 @@ std::size_t parse_bytes(const std::string& text) {
 
 int run_check(const check_policy_request& req) {
   const pctl::property property = pctl::parse(req.property);
-  const sparse_pomdp m = read_pomdp_model(req.model);
+  std::shared_ptr<const state_slices> slices;
+  const sparse_pomdp m = read_pomdp_model(req.model, slices);
   const auto& names = m.metadata().state_names;
   state_labels labels;
   if (!req.labels.empty()) labels = read_state_labels(req.labels, m.num_states(), names);
@@ -187,7 +191,7 @@ int run_check(const check_policy_request& req) {
   if (req.policy.ends_with(".dot")) {
     r = check_controller(m, read_controller_dot(req.policy), property, labels, options);
   } else {
-    r = check_policy(m, read_appl_policy(req.policy), property, labels, options);
+    r = check_policy(m, read_appl_policy_for(req.policy, m, slices), property, labels, options);
   }
   if (req.json) {
     nlohmann::json j{{"property", property.text},

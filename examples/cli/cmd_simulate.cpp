@@ -38,20 +38,10 @@ struct simulate_request {
 int run(const simulate_request& req) {
   // A POMDPX file's policy may be in APPL's MOMDP form (vectors per value of the fully observed
   // variables, over the hidden ones): it then acts on the flat model through the file's slices.
-  std::variant<sparse_mdp, sparse_pomdp> model;
-  std::shared_ptr<const state_slices> slices;
-  if (io_detail::lower_extension(req.model_path) == ".pomdpx") {
-    const auto doc = read_factored_pomdpx(req.model_path);
-    model = flatten_pomdpx(doc, req.model_path);
-    slices = std::make_shared<const state_slices>(pomdpx_slices(doc));
-  } else {
-    model = read_model(req.model_path);
-  }
+  auto [model, slices] = read_model_with_slices(req.model_path);
   const auto* m = std::get_if<sparse_pomdp>(&model);
   if (!m) throw error({.message = req.model_path + " is an MDP", .hint = "dtplan simulate evaluates POMDP policies"});
-  alpha_vector_policy policy = read_appl_policy(req.policy_path);
-  if (slices && slices->num_slices() > 1 && policy.num_states() != m->num_states())
-    policy = momdp_policy_over_slices(policy, slices, worst_plan_value(*m));
+  const alpha_vector_policy policy = read_appl_policy_for(req.policy_path, *m, slices);
   if (policy.num_states() != m->num_states())
     throw error({.message = "the policy does not fit the model",
                  .expected = std::to_string(m->num_states()) + " values per vector (the model's states)",

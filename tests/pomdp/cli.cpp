@@ -167,6 +167,10 @@ TEST_CASE("dtplan on a factored POMDPX: info's factored sizes, convert keeps it 
   const auto r = nlohmann::json::parse(sim.out);
   const double lower = s["lower"], high = r["high"];
   CHECK(high >= lower - 0.95 * 10.0 * std::pow(0.95, 100) / 0.05);
+  // policy-graph takes the MOMDP policy onto the flat model too.
+  const auto graph = run("policy-graph " + quoted(copy) + " " + quoted(policy) + " --depth 2 --json");
+  REQUIRE(graph.status == 0);
+  CHECK(nlohmann::json::parse(graph.out)["nodes"] >= 1);
   // SARSOP's simulator reads the same file (when the peers are built beside the project).
   const auto pomdpsim = dtplan::test::anchors_dir() / "sarsop" / "bin" / "pomdpsim";
   if (!std::filesystem::exists(pomdpsim)) {
