@@ -53,17 +53,9 @@ sparse_pomdp with_discount(const sparse_pomdp& m, real discount) {
 }
 
 int solve_pomdp(const solve_request& req) {
-  // A POMDPX file is read factored first: its fully observed variables give the slices the solver keeps
-  // its vectors on, numbered as APPL's obsValues, so that the policy is written in APPL's MOMDP form.
-  std::shared_ptr<const state_slices> slices;
-  std::variant<sparse_mdp, sparse_pomdp> model;
-  if (io_detail::lower_extension(req.model_path) == ".pomdpx") {
-    const auto doc = read_factored_pomdpx(req.model_path);
-    model = flatten_pomdpx(doc, req.model_path);
-    if (auto x = pomdpx_slices(doc); x.num_slices() > 1) slices = std::make_shared<const state_slices>(std::move(x));
-  } else {
-    model = read_model(req.model_path);
-  }
+  // A POMDPX file's fully observed variables give the slices the solver keeps its vectors on, numbered
+  // as APPL's obsValues, so that the policy is written in APPL's MOMDP form.
+  auto [model, slices] = read_model_with_slices(req.model_path);
   auto* loaded = std::get_if<sparse_pomdp>(&model);
   if (!loaded) throw error({.message = req.model_path + " is an MDP", .hint = "POMDP algorithms need a .pomdp file"});
   const sparse_pomdp m = req.discount ? with_discount(*loaded, *req.discount) : std::move(*loaded);
