@@ -171,12 +171,28 @@ TEST_CASE("dtplan on a factored POMDPX: info's factored sizes, convert keeps it 
   const auto graph = run("policy-graph " + quoted(copy) + " " + quoted(policy) + " --depth 2 --json");
   REQUIRE(graph.status == 0);
   CHECK(nlohmann::json::parse(graph.out)["nodes"] >= 1);
-  // SARSOP's simulator reads the same file (when the peers are built beside the project).
+}
+
+TEST_CASE("SARSOP reads what dtplan writes of a factored POMDPX: the document (pomdpsol) and the MOMDP policy (pomdpsim)") {
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(tool()), "the dtplan tool is not built");
+  const auto pomdpsol = dtplan::test::anchors_dir() / "sarsop" / "bin" / "pomdpsol";
   const auto pomdpsim = dtplan::test::anchors_dir() / "sarsop" / "bin" / "pomdpsim";
-  if (!std::filesystem::exists(pomdpsim)) {
-    MESSAGE("pomdpsim absent: the MOMDP policy was not given to SARSOP's simulator");
-    return;
-  }
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(pomdpsol) && std::filesystem::exists(pomdpsim),
+                           "SARSOP's pomdpsol and pomdpsim (../shared/anchors/sarsop) are absent");
+  const auto rs = dtplan::test::benchmark_file("pomdp/sarsop-pomdpx/RockSample_7_8.pomdpx");
+  DTPLAN_SKIP_UNLESS(rs, "pomdp/sarsop-pomdpx/RockSample_7_8.pomdpx not found");
+  const auto dir = scratch_dir();
+  const auto copy = dir / "rs78-peer.pomdpx";
+  REQUIRE(run("convert " + quoted(*rs) + " " + quoted(copy)).status == 0);
+  // pomdpsol loads the written document and solves it: its bounds bracket the same V*(b0) as dtplan's.
+  const std::string sol = dtplan::test::shell_output(quoted(pomdpsol) + " " + quoted(copy) + " --timeout 3 -o " +
+                                                     quoted(dir / "rs78-sarsop.policy"));
+  REQUIRE(sol.find("Writing out policy") != std::string::npos);
+  const auto policy = dir / "rs78-peer.policy";
+  const auto solved = run("solve " + quoted(copy) + " --timeout 3 --json --policy " + quoted(policy));
+  REQUIRE(solved.status == 0);
+  const double lower = nlohmann::json::parse(solved.out)["lower"];
+  // pomdpsim reads dtplan's MOMDP policy beside the written file; the policy earns about its lower bound.
   const std::string out = dtplan::test::shell_output(quoted(pomdpsim) + " " + quoted(copy) + " --policy-file " +
                                                      quoted(policy) + " --simLen 100 --simNum 100 --srand 1");
   MESSAGE(out.substr(out.size() > 400 ? out.size() - 400 : 0));
