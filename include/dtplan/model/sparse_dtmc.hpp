@@ -47,8 +47,7 @@ class sparse_dtmc {
                    .expected = std::to_string(std::size_t{num_states_} + 1) + " offsets from 0 to the non-zero count",
                    .found = std::to_string(row_offsets_.size()) + " offsets, " + std::to_string(columns_.size()) +
                             " columns, " + std::to_string(probabilities_.size()) + " probabilities"});
-    for (std::size_t r = 0; r < num_states_; ++r)
-      if (row_offsets_[r] > row_offsets_[r + 1]) throw error("row offsets decrease at row " + std::to_string(r));
+    detail::require_nondecreasing_offsets(row_offsets_, num_states_, "row offsets");
     for (const auto& [name, set] : labels_)
       if (set.size() != num_states_)
         throw error({.message = "label \"" + name + "\" has the wrong universe size",
@@ -148,11 +147,7 @@ class sparse_dtmc_builder {
   }
 
   sparse_dtmc_builder& set_initial_distribution(sparse_distribution d) {
-    for (auto [s, p] : d) {
-      detail::require_index(s, num_states_, "initial-state");
-      detail::require_probability(p, "the start probability of state " + std::to_string(s));
-    }
-    detail::require_row_sum(d.sum(), tolerance_, "the start distribution");
+    detail::require_start_distribution(d, num_states_, tolerance_);
     initial_ = std::move(d);
     return *this;
   }
@@ -161,11 +156,8 @@ class sparse_dtmc_builder {
 
   [[nodiscard]] sparse_dtmc build() && {
     detail::csr_arrays csr = std::move(transitions_).pack();
-    for (state_index s = 0; s < num_states_; ++s) {
-      real sum = 0.0;
-      for (nnz_index k = csr.offsets[s]; k < csr.offsets[s + 1]; ++k) sum += csr.values[k];
-      detail::require_row_sum(sum, tolerance_, "row (state " + std::to_string(s) + ")");
-    }
+    detail::require_rows_sum_to_one(csr.offsets, csr.values, num_states_, tolerance_,
+                                    [](std::size_t s) { return "row (state " + std::to_string(s) + ")"; });
     if (initial_.empty()) {
       const auto it = std::find_if(labels_.begin(), labels_.end(), [](const auto& l) { return l.first == "init"; });
       if (it != labels_.end() && !it->second.none()) {

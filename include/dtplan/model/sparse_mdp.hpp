@@ -48,9 +48,7 @@ class sparse_mdp {
                    .found = std::to_string(row_offsets_.size()) + " offsets, " + std::to_string(columns_.size()) +
                             " columns, " + std::to_string(probabilities_.size()) + " probabilities, " +
                             std::to_string(rewards_.size()) + " rewards"});
-    for (std::size_t r = 0; r < rows; ++r)
-      if (row_offsets_[r] > row_offsets_[r + 1])
-        throw error("row offsets decrease at row " + std::to_string(r));
+    detail::require_nondecreasing_offsets(row_offsets_, rows, "row offsets");
   }
 
   [[nodiscard]] state_index num_states() const noexcept { return num_states_; }
@@ -145,11 +143,7 @@ class sparse_mdp_builder {
 
   /// Throws when an index is out of range or the distribution is not one (within the tolerance).
   sparse_mdp_builder& set_initial_distribution(sparse_distribution d) {
-    for (auto [s, p] : d) {
-      detail::require_index(s, num_states_, "initial-state");
-      detail::require_probability(p, "the start probability of state " + std::to_string(s));
-    }
-    detail::require_row_sum(d.sum(), tolerance_, "the start distribution");
+    detail::require_start_distribution(d, num_states_, tolerance_);
     initial_ = std::move(d);
     return *this;
   }
@@ -163,14 +157,11 @@ class sparse_mdp_builder {
 
   [[nodiscard]] sparse_mdp build() && {
     detail::csr_arrays csr = std::move(transitions_).pack();
-    for (state_index s = 0; s < num_states_; ++s)
-      for (action_index a = 0; a < num_actions_; ++a) {
-        const std::size_t r = std::size_t{s} * num_actions_ + a;
-        real sum = 0.0;
-        for (nnz_index k = csr.offsets[r]; k < csr.offsets[r + 1]; ++k) sum += csr.values[k];
-        detail::require_row_sum(sum, tolerance_,
-                                "row (state " + std::to_string(s) + ", action " + std::to_string(a) + ")");
-      }
+    detail::require_rows_sum_to_one(csr.offsets, csr.values, std::size_t{num_states_} * num_actions_, tolerance_,
+                                    [this](std::size_t r) {
+                                      return "row (state " + std::to_string(r / num_actions_) + ", action " +
+                                             std::to_string(r % num_actions_) + ")";
+                                    });
     if (initial_.empty()) initial_ = sparse_distribution::point(0);
     return sparse_mdp(num_states_, num_actions_, std::move(csr.offsets), std::move(csr.columns),
                       std::move(csr.values), std::move(rewards_), discount_, std::move(initial_),

@@ -28,9 +28,7 @@ class sparse_pomdp {
                    .expected = std::to_string(rows + 1) + " offsets from 0 to the non-zero count",
                    .found = std::to_string(obs_offsets_.size()) + " offsets, " + std::to_string(obs_columns_.size()) +
                             " columns, " + std::to_string(obs_probabilities_.size()) + " probabilities"});
-    for (std::size_t r = 0; r < rows; ++r)
-      if (obs_offsets_[r] > obs_offsets_[r + 1])
-        throw error("observation row offsets decrease at row " + std::to_string(r));
+    detail::require_nondecreasing_offsets(obs_offsets_, rows, "observation row offsets");
   }
 
   [[nodiscard]] const sparse_mdp& as_mdp() const noexcept { return mdp_; }
@@ -122,14 +120,11 @@ class sparse_pomdp_builder {
 
   [[nodiscard]] sparse_pomdp build() && {
     detail::csr_arrays csr = std::move(observations_).pack();
-    for (action_index a = 0; a < num_actions_; ++a)
-      for (state_index s = 0; s < num_states_; ++s) {
-        const std::size_t r = std::size_t{a} * num_states_ + s;
-        real sum = 0.0;
-        for (nnz_index k = csr.offsets[r]; k < csr.offsets[r + 1]; ++k) sum += csr.values[k];
-        detail::require_row_sum(sum, tolerance_,
-                                "observation row (action " + std::to_string(a) + ", next state " + std::to_string(s) + ")");
-      }
+    detail::require_rows_sum_to_one(csr.offsets, csr.values, std::size_t{num_actions_} * num_states_, tolerance_,
+                                    [this](std::size_t r) {
+                                      return "observation row (action " + std::to_string(r / num_states_) +
+                                             ", next state " + std::to_string(r % num_states_) + ")";
+                                    });
     return sparse_pomdp(std::move(mdp_).build(), num_observations_, std::move(csr.offsets), std::move(csr.columns),
                         std::move(csr.values));
   }

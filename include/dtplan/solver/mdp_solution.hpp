@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace dtplan {
@@ -27,6 +28,15 @@ struct mdp_solution {
   std::size_t iterations = 0;  ///< Bellman sweeps over the model (policy iteration: improvement steps)
   solver_status status = solver_status::iteration_limit;
   double time_s = 0.0;  ///< wall-clock time of the solve
+
+  /// Fills in what every solver ends with: the policy, the values, the status and the time.
+  void finish(deterministic_policy final_policy, std::vector<real>&& final_values, solver_status final_status,
+              double seconds) {
+    policy = std::move(final_policy);
+    values = std::move(final_values);
+    status = final_status;
+    time_s = seconds;
+  }
 };
 
 }  // namespace dtplan

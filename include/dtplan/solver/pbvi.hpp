@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -104,6 +105,18 @@ inline void report_point_based(const progress_callback& cb, const char* stage, s
   r.backups = backups;
   r.points = beliefs;
   cb(r);
+}
+
+/// After a stage of a point-based solver: reports it, and says whether the solver stops there (the gap to the
+/// upper bound `u` within `opt.precision`, or `opt.timeout_s` passed).
+template <class Options>
+std::optional<solver_status> report_stage(const Options& opt, const char* stage, std::size_t it, const stopwatch& clock,
+                                          real l, real u, std::size_t alphas, std::size_t backups, std::size_t beliefs) {
+  const double t = clock.seconds();
+  report_point_based(opt.progress, stage, it, t, l, u, alphas, backups, beliefs);
+  if (opt.precision > 0.0 && u - l <= opt.precision) return solver_status::gap_reached;
+  if (t >= opt.timeout_s) return solver_status::time_limit;
+  return std::nullopt;
 }
 
 /// Keeps one copy of vectors that are equal, and drops those pointwise dominated by another.
@@ -205,15 +218,9 @@ template <Pomdp M>
         if (opt.backups_per_expansion == 0 && change < 1e-9 * scale) break;
         if (clock.seconds() >= opt.timeout_s) break;
       }
-      const real l = best_alpha(gamma, b0).second;
-      detail::report_point_based(opt.progress, "pbvi", sweeps, clock.seconds(), l, upper, gamma.size(), out.backups,
-                                 set.size());
-      if (opt.precision > 0.0 && upper - l <= opt.precision) {
-        out.status = solver_status::gap_reached;
-        break;
-      }
-      if (clock.seconds() >= opt.timeout_s) {
-        out.status = solver_status::time_limit;
+      if (const auto stop = detail::report_stage(opt, "pbvi", sweeps, clock, best_alpha(gamma, b0).second, upper,
+                                                 gamma.size(), out.backups, set.size())) {
+        out.status = *stop;
         break;
       }
     }
@@ -289,14 +296,9 @@ template <Pomdp M>
       improvement = std::max(improvement, best_alpha(gamma, set[i]).second - value[i]);
     ++out.iterations;
     const real l = best_alpha(gamma, b0).second;
-    detail::report_point_based(opt.progress, "perseus", out.iterations, clock.seconds(), l, upper, gamma.size(),
-                               out.backups, set.size());
-    if (opt.precision > 0.0 && upper - l <= opt.precision) {
-      out.status = solver_status::gap_reached;
-      break;
-    }
-    if (clock.seconds() >= opt.timeout_s) {
-      out.status = solver_status::time_limit;
+    if (const auto stop = detail::report_stage(opt, "perseus", out.iterations, clock, l, upper, gamma.size(),
+                                               out.backups, set.size())) {
+      out.status = *stop;
       break;
     }
     if (improvement < 1e-10 * std::max<real>(1.0, std::abs(l))) {

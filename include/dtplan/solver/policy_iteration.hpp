@@ -87,17 +87,17 @@ template <Mdp M>
   std::optional<solver_status> status;
   real shift = 0.0;
   for (;;) {
-    const detail::sweep_stats st = detail::jacobi_sweep(op, values.data(), next.data(), actions.data(), n);
+    detail::sweep_stats st = detail::jacobi_sweep(op, values.data(), next.data(), actions.data(), n);
     values.swap(next);
     ++out.iterations;
-    const real d_min = n == 0 ? 0.0 : st.d_min, d_max = n == 0 ? 0.0 : st.d_max;
-    if (!std::isfinite(d_min) || !std::isfinite(d_max)) {
+    if (n == 0) st.d_min = st.d_max = 0.0;
+    if (!std::isfinite(st.d_min) || !std::isfinite(st.d_max)) {
       status = solver_status::diverged;
       break;
     }
-    out.residual = std::max(std::abs(d_min), std::abs(d_max));
-    const real half_width = 0.5 * c * (d_max - d_min);
-    shift = 0.5 * c * (d_max + d_min);
+    out.residual = std::max(std::abs(st.d_min), std::abs(st.d_max));
+    const auto [half_width, interval_shift] = detail::mcqueen_interval(st, c, true);
+    shift = interval_shift;
     out.bound = half_width;
     if (half_width <= cfg.epsilon) status = solver_status::converged;
     // Exact evaluation of an unchanged policy: W = V up to rounding, nothing more can be gained; the
@@ -126,10 +126,7 @@ template <Mdp M>
   }
   if (*status != solver_status::diverged)
     for (real& v : values) v += shift;
-  out.policy = deterministic_policy(std::move(actions));
-  out.values = std::move(values);
-  out.status = *status;
-  out.time_s = clock.seconds();
+  out.finish(deterministic_policy(std::move(actions)), std::move(values), *status, clock.seconds());
   return out;
 }
 

@@ -54,6 +54,14 @@ inline void require_iterations(const bound_options& opt, const std::string& algo
                          "any limit of 1 or more gives a sound (if loose) bound"});
 }
 
+/// The discount of `m` after both checks above: what every bound below starts with.
+template <Pomdp M>
+[[nodiscard]] real checked_bound_discount(const M& m, const bound_options& opt, const std::string& algorithm) {
+  require_discounted(m, algorithm);
+  require_iterations(opt, algorithm);
+  return m.discount();
+}
+
 /// A Q table Q(s, a), stored row-major by state: `q[s * |A| + a]`.
 struct q_bound {
   std::size_t num_states = 0;
@@ -122,17 +130,68 @@ inline bool mcqueen_converged(const std::vector<real>& next, const std::vector<r
   }
   return gamma / (1.0 - gamma) * (hi - lo) <= tolerance;
 }
+
+/// Jacobi iteration of a Q-table operator from `out.q`: `apply(q, next)` writes H(q) into `next`; stops at
+/// McQueen's tolerance or the cap, then shifts the last iterate up to a sound upper bound.
+template <class Apply>
+void iterate_upper_bound(q_bound& out, real gamma, const bound_options& opt, Apply apply) {
+  std::vector<real> next(out.q.size());
+  for (std::size_t it = 0; it < opt.max_iterations; ++it) {
+    apply(static_cast<const std::vector<real>&>(out.q), next);
+    out.iterations = it + 1;
+    const bool done = mcqueen_converged(next, out.q, gamma, opt.tolerance);
+    std::swap(out.q, next);
+    out.status = done ? solver_status::converged : solver_status::iteration_limit;
+    if (done) break;
+  }
+  mcqueen_shift(out.q, next, gamma, true);
+}
 }  // namespace detail
+
+/// One application of the fast informed bound's operator at (s, a), for discounted and undiscounted models:
+/// R(s, a) + γ Σ_o max_a′ Σ_s′ T(s′|s,a) O(o|a,s′) Q(s′, a′). Holds the per-observation scratch rows, so a
+/// sweep allocates nothing; only the observations that occur are visited and reset.
+template <Pomdp M>
+class fib_operator {
+ public:
+  explicit fib_operator(const M& m)
+      : m_(m), na_(m.num_actions()), acc_(std::size_t{m.num_observations()} * na_, 0.0), seen_(m.num_observations(), 0) {}
+
+  [[nodiscard]] real operator()(state_index s, action_index a, const std::vector<real>& q, real gamma) {
+    for (auto [s2, t] : m_.transition(s, a))
+      for (auto [o, p] : m_.observation(a, s2)) {
+        if (!seen_[o]) seen_[o] = 1, used_.push_back(o);
+        const real w = t * p;
+        real* row = &acc_[std::size_t{o} * na_];
+        const real* qs = &q[std::size_t{s2} * na_];
+        for (std::size_t a2 = 0; a2 < na_; ++a2) row[a2] += w * qs[a2];
+      }
+    real x = m_.reward(s, a);
+    for (observation_index o : used_) {
+      real* row = &acc_[std::size_t{o} * na_];
+      x += gamma * *std::max_element(row, row + na_);
+      std::fill(row, row + na_, 0.0);
+      seen_[o] = 0;
+    }
+    used_.clear();
+    return x;
+  }
+
+ private:
+  const M& m_;
+  std::size_t na_;
+  std::vector<real> acc_;
+  std::vector<unsigned char> seen_;
+  std::vector<observation_index> used_;
+};
 
 /// The blind-policy lower bound: α_a = R(·, a) + γ T_a α_a, the value of always doing a.
 /// Every vector is the value of an executable policy, so max_a α_a·b ≤ V*(b).
 /// Complexity: O(iterations · nnz(T)). Throws when γ = 1.
 template <Pomdp M>
 [[nodiscard]] std::vector<alpha_vector> blind_lower_bound(const M& m, bound_options opt = {}) {
-  require_discounted(m, "the blind lower bound");
-  require_iterations(opt, "the blind lower bound");
+  const real gamma = checked_bound_discount(m, opt, "the blind lower bound");
   const std::size_t ns = m.num_states(), na = m.num_actions();
-  const real gamma = m.discount();
   std::vector<alpha_vector> out(na);
   std::vector<real> v(ns, 0.0), next(ns, 0.0);
   for (std::size_t a = 0; a < na; ++a) {
@@ -160,18 +219,12 @@ template <Pomdp M>
 /// state becomes known after one step. Complexity: O(iterations · nnz(T)). Throws when γ = 1.
 template <Pomdp M>
 [[nodiscard]] q_bound qmdp_upper_bound(const M& m, bound_options opt = {}) {
-  require_discounted(m, "QMDP");
-  require_iterations(opt, "QMDP");
+  const real gamma = checked_bound_discount(m, opt, "QMDP");
   const std::size_t ns = m.num_states(), na = m.num_actions();
-  const real gamma = m.discount();
   q_bound out{ns, na, std::vector<real>(ns * na, 0.0), 0};
-  std::vector<real> next(ns * na), vmax(ns);
-  for (std::size_t it = 0; it < opt.max_iterations; ++it) {
-    for (std::size_t s = 0; s < ns; ++s) {
-      real best = -std::numeric_limits<real>::infinity();
-      for (std::size_t a = 0; a < na; ++a) best = std::max(best, out.q[s * na + a]);
-      vmax[s] = best;
-    }
+  std::vector<real> vmax(ns);
+  detail::iterate_upper_bound(out, gamma, opt, [&](const std::vector<real>& q, std::vector<real>& next) {
+    for (std::size_t s = 0; s < ns; ++s) vmax[s] = *std::max_element(&q[s * na], &q[s * na] + na);
     for (std::size_t s = 0; s < ns; ++s)
       for (std::size_t a = 0; a < na; ++a) {
         real x = m.reward(static_cast<state_index>(s), static_cast<action_index>(a));
@@ -179,13 +232,7 @@ template <Pomdp M>
           x += gamma * t * vmax[s2];
         next[s * na + a] = x;
       }
-    out.iterations = it + 1;
-    const bool done = detail::mcqueen_converged(next, out.q, gamma, opt.tolerance);
-    std::swap(out.q, next);
-    out.status = done ? solver_status::converged : solver_status::iteration_limit;
-    if (done) break;
-  }
-  detail::mcqueen_shift(out.q, next, gamma, true);
+  });
   return out;
 }
 
@@ -194,44 +241,17 @@ template <Pomdp M>
 /// Complexity: O(iterations · Σ_{s,a,s′} |O(·|a,s′)| · |A|). Throws when γ = 1.
 template <Pomdp M>
 [[nodiscard]] q_bound fib_upper_bound(const M& m, bound_options opt = {}) {
-  require_discounted(m, "the fast informed bound");
-  require_iterations(opt, "the fast informed bound");
-  const std::size_t ns = m.num_states(), na = m.num_actions(), no = m.num_observations();
-  const real gamma = m.discount();
+  const real gamma = checked_bound_discount(m, opt, "the fast informed bound");
+  const std::size_t ns = m.num_states(), na = m.num_actions();
   // Start from QMDP: it lies above FIB's fixed point, which shortens the iteration.
   q_bound out = qmdp_upper_bound(m, opt);
   out.iterations = 0;
-  std::vector<real> next(ns * na), acc(no * na, 0.0);
-  std::vector<unsigned char> seen(no, 0);
-  std::vector<observation_index> used;
-  for (std::size_t it = 0; it < opt.max_iterations; ++it) {
+  fib_operator<M> fib(m);
+  detail::iterate_upper_bound(out, gamma, opt, [&](const std::vector<real>& q, std::vector<real>& next) {
     for (std::size_t s = 0; s < ns; ++s)
-      for (std::size_t a = 0; a < na; ++a) {
-        for (auto [s2, t] : m.transition(static_cast<state_index>(s), static_cast<action_index>(a)))
-          for (auto [o, q] : m.observation(static_cast<action_index>(a), s2)) {
-            if (!seen[o]) seen[o] = 1, used.push_back(o);
-            const real w = t * q;
-            real* row = &acc[std::size_t{o} * na];
-            const real* qs = &out.q[std::size_t{s2} * na];
-            for (std::size_t a2 = 0; a2 < na; ++a2) row[a2] += w * qs[a2];
-          }
-        real x = m.reward(static_cast<state_index>(s), static_cast<action_index>(a));
-        for (observation_index o : used) {
-          real* row = &acc[std::size_t{o} * na];
-          x += gamma * *std::max_element(row, row + na);
-          std::fill(row, row + na, 0.0);
-          seen[o] = 0;
-        }
-        used.clear();
-        next[s * na + a] = x;
-      }
-    out.iterations = it + 1;
-    const bool done = detail::mcqueen_converged(next, out.q, gamma, opt.tolerance);
-    std::swap(out.q, next);
-    out.status = done ? solver_status::converged : solver_status::iteration_limit;
-    if (done) break;
-  }
-  detail::mcqueen_shift(out.q, next, gamma, true);
+      for (std::size_t a = 0; a < na; ++a)
+        next[s * na + a] = fib(static_cast<state_index>(s), static_cast<action_index>(a), q, gamma);
+  });
   return out;
 }
 

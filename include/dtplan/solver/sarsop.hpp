@@ -403,19 +403,20 @@ class sarsop_engine {
     nodes_[id].branches = std::move(branches);
   }
 
-  real q_lower(std::uint32_t id, std::size_t a) {
+  /// Q(b, a) under one bound: the branch's reward plus γ times its children's bound values.
+  template <class Bound>
+  real q_value(std::uint32_t id, std::size_t a, Bound bound_of) {
     materialise_branch(id, a);
     const branch& br = nodes_[id].branches[a];
     real v = 0.0;
-    for (const auto& c : br.children) v += c.probability * lower(c.node);
+    for (const auto& c : br.children) v += c.probability * bound_of(c.node);
     return br.reward + gamma_ * v;
   }
+  real q_lower(std::uint32_t id, std::size_t a) {
+    return q_value(id, a, [this](std::uint32_t c) { return lower(c); });
+  }
   real q_upper(std::uint32_t id, std::size_t a) {
-    materialise_branch(id, a);
-    const branch& br = nodes_[id].branches[a];
-    real v = 0.0;
-    for (const auto& c : br.children) v += c.probability * upper(c.node);
-    return br.reward + gamma_ * v;
+    return q_value(id, a, [this](std::uint32_t c) { return upper(c); });
   }
 
   /// One trial; a long one stops descending, and backing up, at the time limit (a partial trial

@@ -147,44 +147,25 @@ template <Mdp M>
     bool check = closed;  // Jacobi sweeps with two-sided bounds
     if (closed && scratch.empty()) scratch.resize(n);
     for (;;) {
-      real d_min = std::numeric_limits<real>::infinity(), d_max = -d_min;
+      detail::sweep_stats st;
       if (check) {
-        for (state_index s : states) {
-          const backup_result b = op.backup(s, values.data());
-          const real d = b.value - values[s];
-          scratch[s] = b.value;
-          actions[s] = b.action;
-          d_min = std::min(d_min, d);
-          d_max = std::max(d_max, d);
-          if (std::isnan(d)) d_min = d_max = d;
-        }
+        st = detail::jacobi_sweep(op, states, values.data(), scratch.data(), actions.data());
         for (state_index s : states) values[s] = scratch[s];
       } else {
-        for (state_index s : states) {
-          const backup_result b = op.backup_in_place(s, values.data());
-          const real d = b.value - values[s];
-          values[s] = b.value;
-          actions[s] = b.action;
-          d_min = std::min(d_min, d);
-          d_max = std::max(d_max, d);
-          if (std::isnan(d)) d_min = d_max = d;
-        }
+        st = detail::gauss_seidel_sweep(op, states, values.data(), actions.data());
       }
       ++sweeps;
       backups += states.size();
-      if (!std::isfinite(d_min) || !std::isfinite(d_max)) {
+      if (!std::isfinite(st.d_min) || !std::isfinite(st.d_max)) {
         status = solver_status::diverged;
         break;
       }
-      out.residual = std::max(std::abs(d_min), std::abs(d_max));
-      const real lo = c * (check ? d_min : std::min(d_min, 0.0));
-      const real hi = c * (check ? d_max : std::max(d_max, 0.0));
-      const real half_width = 0.5 * (hi - lo);
+      out.residual = std::max(std::abs(st.d_min), std::abs(st.d_max));
+      const auto [half_width, shift] = detail::mcqueen_interval(st, c, check);
       if (half_width <= target || sweeps >= cfg.max_iterations || sweeps >= cfg.stop.iterations ||
           clock.seconds() >= cfg.stop.seconds) {
         if (half_width > target)
           status = clock.seconds() >= cfg.stop.seconds ? solver_status::time_limit : solver_status::iteration_limit;
-        const real shift = 0.5 * (hi + lo);
         for (state_index s : states) values[s] += shift;
         error[k] = g * delta + half_width;
         worst = std::max(worst, error[k]);
@@ -204,10 +185,7 @@ template <Mdp M>
                   ? (*status == solver_status::converged ? worst : std::numeric_limits<real>::infinity())
                   : std::numeric_limits<real>::infinity();
   out.iterations = n == 0 ? 0 : (backups + n - 1) / n;
-  out.policy = deterministic_policy(std::move(actions));
-  out.values = std::move(values);
-  out.status = *status;
-  out.time_s = clock.seconds();
+  out.finish(deterministic_policy(std::move(actions)), std::move(values), *status, clock.seconds());
   return out;
 }
 

@@ -225,31 +225,16 @@ template <TabularPomdp M>
 /// Only as sound as `start`: from a table that is no bound (`start.sound` false) neither is the result.
 template <TabularPomdp M>
 [[nodiscard]] q_bound undiscounted_fib_bound(const M& m, q_bound start, bound_options opt = {}) {
-  const std::size_t ns = m.num_states(), na = m.num_actions(), no = m.num_observations();
+  const std::size_t ns = m.num_states(), na = m.num_actions();
   q_bound out = std::move(start);
   out.iterations = 0;
-  std::vector<real> next(ns * na), acc(no * na, 0.0);
-  std::vector<unsigned char> seen(no, 0);
-  std::vector<observation_index> used;
+  std::vector<real> next(ns * na);
+  fib_operator<M> fib(m);
   for (std::size_t it = 0; it < opt.max_iterations; ++it) {
     real change = 0.0;
     for (std::size_t s = 0; s < ns; ++s)
       for (std::size_t a = 0; a < na; ++a) {
-        for (auto [s2, t] : m.transition(static_cast<state_index>(s), static_cast<action_index>(a)))
-          for (auto [o, q] : m.observation(static_cast<action_index>(a), s2)) {
-            if (!seen[o]) seen[o] = 1, used.push_back(o);
-            real* row = &acc[std::size_t{o} * na];
-            const real* qs = &out.q[std::size_t{s2} * na];
-            for (std::size_t a2 = 0; a2 < na; ++a2) row[a2] += t * q * qs[a2];
-          }
-        real x = m.reward(static_cast<state_index>(s), static_cast<action_index>(a));
-        for (observation_index o : used) {
-          real* row = &acc[std::size_t{o} * na];
-          x += *std::max_element(row, row + na);
-          std::fill(row, row + na, 0.0);
-          seen[o] = 0;
-        }
-        used.clear();
+        real x = fib(static_cast<state_index>(s), static_cast<action_index>(a), out.q, 1.0);
         // Keep the smaller of the two: both bound V*, and rounding must not raise the table.
         x = std::min(x, out.q[s * na + a]);
         change = std::max(change, out.q[s * na + a] - x);

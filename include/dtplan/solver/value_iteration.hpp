@@ -108,21 +108,29 @@ struct sweep_stats {
 /// States below which a Jacobi sweep stays on one thread: thread start-up costs more than it saves.
 inline constexpr std::size_t parallel_sweep_threshold = 50'000;
 
-/// One Jacobi sweep: next = L(current), greedy actions into `actions`. No allocation.
-/// Compiled with OpenMP (`-fopenmp`), sweeps over large models split the states across threads;
-/// each state's backup reads only `current`, so the result is identical to the serial sweep.
-template <Mdp M>
-sweep_stats jacobi_sweep(const bellman_operator<M>& op, const real* current, real* next, action_index* actions,
-                         std::size_t n) {
+/// The states 0 … n−1, indexed as a sweep indexes a component's member list.
+struct all_states {
+  std::size_t n;
+  [[nodiscard]] std::size_t size() const noexcept { return n; }
+  [[nodiscard]] state_index operator[](std::size_t i) const noexcept { return static_cast<state_index>(i); }
+};
+
+/// One Jacobi sweep over `states` (all of them, or one component's members): next[s] = (L current)(s),
+/// greedy actions into `actions`. No allocation. Compiled with OpenMP (`-fopenmp`), sweeps over many
+/// states split them across threads; each backup reads only `current`, so the result is identical to the
+/// serial sweep.
+template <Mdp M, class States>
+sweep_stats jacobi_sweep(const bellman_operator<M>& op, const States& states, const real* current, real* next,
+                         action_index* actions) {
   real d_min = std::numeric_limits<real>::infinity(), d_max = -std::numeric_limits<real>::infinity();
   bool nan = false;
-  const auto count = static_cast<std::ptrdiff_t>(n);
+  const auto count = static_cast<std::ptrdiff_t>(states.size());
 #if defined(_OPENMP)
 #pragma omp parallel for schedule(static) reduction(min : d_min) reduction(max : d_max) reduction(|| : nan) \
-    if (n >= parallel_sweep_threshold)
+    if (states.size() >= parallel_sweep_threshold)
 #endif
   for (std::ptrdiff_t i = 0; i < count; ++i) {
-    const auto s = static_cast<state_index>(i);
+    const state_index s = states[static_cast<std::size_t>(i)];
     const backup_result b = op.backup(s, current);
     next[s] = b.value;
     actions[s] = b.action;
@@ -136,11 +144,20 @@ sweep_stats jacobi_sweep(const bellman_operator<M>& op, const real* current, rea
   return st;
 }
 
-/// One Gauss–Seidel sweep in place. No allocation.
+/// One Jacobi sweep over every state.
 template <Mdp M>
-sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, real* values, action_index* actions, std::size_t n) {
+sweep_stats jacobi_sweep(const bellman_operator<M>& op, const real* current, real* next, action_index* actions,
+                         std::size_t n) {
+  return jacobi_sweep(op, all_states{n}, current, next, actions);
+}
+
+/// One Gauss–Seidel sweep in place over `states`, in their order. No allocation.
+template <Mdp M, class States>
+sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, const States& states, real* values,
+                               action_index* actions) {
   sweep_stats st;
-  for (state_index s = 0; s < n; ++s) {
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const state_index s = states[i];
     const backup_result b = op.backup_in_place(s, values);
     const real d = b.value - values[s];
     values[s] = b.value;
@@ -150,6 +167,25 @@ sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, real* values, acti
     if (std::isnan(d)) st.d_min = st.d_max = d;
   }
   return st;
+}
+
+/// One Gauss–Seidel sweep in place over every state.
+template <Mdp M>
+sweep_stats gauss_seidel_sweep(const bellman_operator<M>& op, real* values, action_index* actions, std::size_t n) {
+  return gauss_seidel_sweep(op, all_states{n}, values, actions);
+}
+
+/// The interval around V* that a sweep's changes d give, relative to the new values (file comment):
+/// [c·d_min, c·d_max] after a Jacobi sweep, [c·min(d_min, 0), c·max(d_max, 0)] after Gauss–Seidel, c = γ/(1−γ);
+/// the solvers stop on `half_width` and return the values moved by `shift`, the interval's midpoint.
+struct value_interval {
+  real half_width;
+  real shift;
+};
+inline value_interval mcqueen_interval(const sweep_stats& st, real c, bool two_sided) {
+  const real lo = c * (two_sided ? st.d_min : std::min(st.d_min, 0.0));
+  const real hi = c * (two_sided ? st.d_max : std::max(st.d_max, 0.0));
+  return {0.5 * (hi - lo), 0.5 * (hi + lo)};
 }
 
 inline real checked_discount(std::optional<real> override_discount, real model_discount) {
@@ -336,10 +372,9 @@ template <Mdp M>
     out.residual = std::max(std::abs(st.d_min), std::abs(st.d_max));
     real half_width = std::numeric_limits<real>::infinity();
     if (g < 1.0) {
-      const real lo = c * (two_sided ? st.d_min : std::min(st.d_min, 0.0));
-      const real hi = c * (two_sided ? st.d_max : std::max(st.d_max, 0.0));
-      half_width = 0.5 * (hi - lo);
-      shift = 0.5 * (hi + lo);
+      const detail::value_interval interval = detail::mcqueen_interval(st, c, two_sided);
+      half_width = interval.half_width;
+      shift = interval.shift;
       if (half_width <= cfg.epsilon) status = solver_status::converged;
       // Gauss–Seidel: a Jacobi sweep checks McQueen's two-sided bounds (and advances V like any sweep)
       // when the span of the Gauss–Seidel changes suggests they hold, and on a schedule whose gaps grow
@@ -400,9 +435,7 @@ template <Mdp M>
     out.bound = detail::undiscounted_error_bound(m, absorption->absorbing, std::span<const real>(values), out.policy);
     if (!c.stable || !(out.bound <= cfg.epsilon)) status = solver_status::iteration_limit;
   }
-  out.values = std::move(values);
-  out.status = *status;
-  out.time_s = clock.seconds();
+  out.finish(std::move(out.policy), std::move(values), *status, clock.seconds());
   return out;
 }
 
