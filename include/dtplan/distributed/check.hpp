@@ -32,7 +32,8 @@
 #include <dtplan/distributed/local_model.hpp>
 #include <dtplan/distributed/precompute.hpp>
 #include <dtplan/fwd.hpp>
-#include <dtplan/verify/check.hpp>
+#include <dtplan/verify/check_result.hpp>
+#include <dtplan/verify/detail/intervals.hpp>
 #include <dtplan/verify/pctl.hpp>
 
 #include <algorithm>
@@ -63,6 +64,17 @@ struct check_block_result {
 };
 
 namespace detail {
+
+using dtplan::detail::add_initial_state;
+using dtplan::detail::decide;
+using dtplan::detail::decision;
+using dtplan::detail::finish_result;
+using dtplan::detail::half_width;
+using dtplan::detail::indicator;
+using dtplan::detail::interval_values;
+using dtplan::detail::midpoints;
+using dtplan::detail::refine;
+using dtplan::detail::straddles;
 
 /// Throws `unsupported_property` unless `property` is of the supported shape. Local: the same on every rank.
 inline void require_supported(const pctl::property& property) {
@@ -101,35 +113,20 @@ class block_checker {
     check_result r;
     r.num_states = d_.global_states();
     r.is_query = property.is_query();
-    interval_values v;
-    for (;;) {
-      v = quantity(f);
-      if (r.is_query) break;
-      bool straddles = false;
-      for (std::size_t s = 0; s < n_ && !straddles; ++s)
-        straddles = pctl::satisfies(v.lo[s], f.cmp, f.bound) != pctl::satisfies(v.hi[s], f.cmp, f.bound);
-      if (!comm_.any(straddles) || precision_ <= options_.min_precision) break;
-      precision_ = std::max(precision_ / 1000, options_.min_precision);
-    }
+    // A query is answered at the precision asked; a bound is refined while it straddles on any rank.
+    interval_values v = r.is_query ? quantity(f)
+                                   : refine([&] { return quantity(f); },
+                                            [&](const interval_values& x) { return comm_.any(straddles(x, f)); },
+                                            precision_, options_.min_precision);
     state_set unknown(n_);
     if (!r.is_query) {
-      r.satisfied = state_set(n_);
-      std::uint64_t undecided = 0;
-      for (std::size_t s = 0; s < n_; ++s) {
-        const bool lo_holds = pctl::satisfies(v.lo[s], f.cmp, f.bound), hi_holds = pctl::satisfies(v.hi[s], f.cmp, f.bound);
-        bool holds = lo_holds;
-        if (lo_holds != hi_holds) {
-          ++undecided;
-          unknown.insert(s);
-          holds = pctl::satisfies(midpoint(v.lo[s], v.hi[s]), f.cmp, f.bound);
-        }
-        if (holds) r.satisfied.insert(s);
-      }
-      r.undecided_states = comm_.sum(undecided);
-      for (std::size_t s = 0; s < n_; ++s) v.lo[s] = v.hi[s] = r.satisfied.contains(s) ? 1.0 : 0.0;
+      decision d = decide(v, f);
+      r.satisfied = std::move(d.yes);
+      unknown = std::move(d.unknown);
+      r.undecided_states = comm_.sum(std::uint64_t{d.undecided});
+      v = indicator(r.satisfied);
     }
-    r.values.resize(n_);
-    for (std::size_t s = 0; s < n_; ++s) r.values[s] = midpoint(v.lo[s], v.hi[s]);
+    r.values = midpoints(v);
     // The initial distribution's entries, each from its owner (one non-zero term: an exact sum), then
     // summed in the distribution's order as the single-process checker does.
     const std::uint64_t first = d_.first_state();
@@ -146,35 +143,15 @@ class block_checker {
     r.holds = true;
     std::size_t k = 0;
     for (auto [s, p] : d_.initial) {
-      const real value = picked[k], width = picked[k + 1];
-      const bool fails = picked[k + 2] != 0.0, unsure = picked[k + 3] != 0.0;
+      if (p > 0.0) add_initial_state(r, p, picked[k], picked[k + 1], picked[k + 2] != 0.0, picked[k + 3] != 0.0);
       k += 4;
-      if (!(p > 0.0)) continue;
-      r.value += p * value;
-      r.error_bound += p * width;
-      if (fails) r.holds = false;
-      if (unsure) r.undecided = true;
     }
-    if (std::isinf(r.value) && std::isfinite(r.error_bound)) r.error_bound = 0.0;
-    r.lower = std::move(v.lo);
-    r.upper = std::move(v.hi);
-    r.precision = precision_;
-    r.status = status_;
-    r.iterations = iterations_;
-    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    finish_result(r, std::move(v), precision_, status_, iterations_, start);
     return r;
   }
 
  private:
-  using interval_values = dtplan::detail::interval_values;
-  static real midpoint(real lo, real hi) { return lo == hi ? lo : lo + (hi - lo) / 2; }
-  static real half_width(real lo, real hi) {
-    if (std::isinf(lo) && std::isinf(hi)) return 0.0;
-    return (hi - lo) / 2;
-  }
-  void note(check_status s) {
-    if (static_cast<int>(s) > static_cast<int>(status_)) status_ = s;
-  }
+  void note(check_status s) { status_ = worse(status_, s); }
 
   state_set label(const pctl::state_formula& f) const {
     for (const auto& [name, set] : d_.labels)

@@ -2,28 +2,25 @@
 /// \file
 /// `check(dtmc, property, options)`: PCTL model checking of a DTMC, with a sound error bound.
 ///
+/// This file is the semantics: the walk over the formula, three-valued connectives, refinement and
+/// the reduction of each operator to an equation system. The numbers come from the engines in
+/// verify/engine/ (fixpoint_system.hpp is what they take and return), picked by one switch (`solve`).
+///
 /// Method, for `P[ φ U ψ ]` (F and G reduce to it):
 /// 1. prob0 / prob1 by backward search on Boost.Graph (precompute.hpp): states decided exactly;
-/// 2. the remaining "maybe" states split into strongly connected components
-///    (`boost::strong_components` on a `filtered_graph` of the chain), solved in
-///    topological order, sinks first: a component of one state is solved exactly
-///    (a division when it has a self-loop), so acyclic chains are solved exactly;
-/// 3. a larger component by interval iteration (Gauss–Seidel sweeps of a lower
-///    vector from 0 and an upper vector from 1, both sound), stopped when the upper
-///    and lower values differ by at most 2·precision at every state: the midpoint is
-///    then within `precision` of the exact value (not a relative-change heuristic);
-/// 4. or, with `solution_method::sparse_lu`, Eigen's SparseLU on all maybe states,
-///    followed by a certificate: with z = (I − A)⁻¹·1, the vectors x ± δz are checked
-///    to be an upper and a lower fixed-point bound (F(u) ≤ u, F(l) ≥ l), which proves
-///    the reported error bound δ·z.
+/// 2. the remaining "maybe" states become x = A·x + b, its rows grouped into strongly connected
+///    components (`boost::strong_components` on a `filtered_graph` of the chain) in topological order,
+///    sinks first;
+/// 3. an engine solves it: `solution_method::interval_iteration` (engine/interval_iteration.hpp: exact
+///    on one-state components, so acyclic chains are solved exactly; interval iteration elsewhere) or
+///    `solution_method::sparse_lu` (engine/sparse_lu.hpp: LU with a certified error bound).
 ///
-/// Expected reward to reach ψ (`R[ F ψ ]`): infinite where P(F ψ) < 1; on the rest,
-/// x = r + A x solved per component as above, non-trivial components by sound value
-/// iteration (Quatmann & Katoen 2018: x_k, y_k = Aᵏ1 and the bounds
-/// x_k + y_k·min x_k/(1−y_k) ≤ x* ≤ x_k + y_k·max x_k/(1−y_k)), which needs no a-priori upper bound.
+/// Expected reward to reach ψ (`R[ F ψ ]`): infinite where P(F ψ) < 1; on the rest, x = r + A x, solved
+/// as above (non-trivial components by sound value iteration, engine/sound_value_iteration.hpp).
 /// Rewards must be non-negative. The per-state reward is the state reward plus the
 /// expected transition reward, Σ_t P(s,t)·r(s,t) (as PRISM counts them).
-/// Bounded operators (`U<=k`, `F<=k`, `G<=k`, `C<=k`, `I=k`): k matrix–vector products, exact in floating point.
+/// Bounded operators (`X`, `U<=k`, `F<=k`, `G<=k`, `C<=k`, `I=k`): k matrix–vector products
+/// (engine/bounded_steps.hpp), exact in floating point.
 ///
 /// A nested `P~p` / `R~r` whose bound some state's interval cannot decide is a three-valued set: the
 /// enclosing operator is then solved on the set proved true and on the set not proved false (every
@@ -36,13 +33,17 @@
 #include <dtplan/core/error.hpp>
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/fwd.hpp>
+#include <dtplan/verify/check_result.hpp>
+#include <dtplan/verify/detail/intervals.hpp>
 #include <dtplan/verify/dtmc_graph.hpp>
+#include <dtplan/verify/engine/bounded_steps.hpp>
+#include <dtplan/verify/engine/fixpoint_system.hpp>
+#include <dtplan/verify/engine/interval_iteration.hpp>
+#include <dtplan/verify/engine/sparse_lu.hpp>
 #include <dtplan/verify/pctl.hpp>
 #include <dtplan/verify/pctl_parser.hpp>
 #include <dtplan/verify/precompute.hpp>
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <boost/graph/filtered_graph.hpp>
 #include <boost/graph/strong_components.hpp>
 
@@ -50,7 +51,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <span>
 #include <string>
@@ -60,82 +63,7 @@
 #include <vector>
 
 namespace dtplan {
-
-/// How the unbounded operators are solved.
-enum class solution_method {
-  interval_iteration,  ///< topological, exact on trivial components, sound iteration elsewhere (default)
-  sparse_lu,           ///< Eigen SparseLU on the maybe states, with a certified error bound (small models)
-};
-
-/// One reward structure: per-state rewards and, optionally, per-transition rewards
-/// aligned with the chain's CSR non-zeros (a `TabularDtmc` is then required).
-struct reward_structure {
-  std::string name;
-  std::vector<real> state_rewards;       ///< empty: zero
-  std::vector<real> transition_rewards;  ///< empty: zero
-};
-
-struct verify_options {
-  real precision = 1e-6;                 ///< bound on |reported − exact| at every state (absolute)
-  solution_method method = solution_method::interval_iteration;
-  std::size_t max_iterations = 10'000'000;  ///< per component; reaching it sets status iteration_limit
-  /// A bound p of `P~p` / `R~r` inside a state's [lower, upper] (undecided): the quantity is solved
-  /// again with the precision divided by 1000, down to `min_precision`; states still undecided then
-  /// are reported (`check_result::undecided`). Set equal to `precision` to turn refinement off.
-  real min_precision = 1e-15;
-  /// Reward structures for `R{"name"}` / `R{i}` / `R` (the first). Empty: the chain's own state rewards
-  /// (and its transition rewards when it has them), whatever the name.
-  std::span<const reward_structure> rewards = {};
-};
-
-enum class check_status {
-  exact,            ///< graph precomputation, acyclic solving or bounded operators only
-  converged,        ///< iterative or LU parts met the precision, proved by the bounds
-  iteration_limit,  ///< stopped by max_iterations: the bounds are still sound but wider than asked
-};
-
-[[nodiscard]] inline const char* to_string(check_status s) {
-  switch (s) {
-    case check_status::exact: return "exact";
-    case check_status::converged: return "converged";
-    case check_status::iteration_limit: return "iteration_limit";
-  }
-  return "";
-}
-
-struct check_result {
-  bool is_query = false;           ///< P=? / R=?: `value` is the answer; otherwise `holds` is
-  std::vector<real> values;        ///< per state: the midpoint of [lower, upper] (1/0 for Boolean formulas)
-  std::vector<real> lower, upper;  ///< per state: sound bounds on the exact value
-  state_set satisfied;             ///< per state: the formula holds (Boolean formulas; for a query, empty)
-  real value = 0.0;                ///< at the initial distribution
-  real error_bound = 0.0;          ///< |value − exact| ≤ error_bound at the initial distribution
-  bool holds = false;              ///< the formula holds in every initial state
-  std::size_t undecided_states = 0;  ///< states where a bound p lies within [lower, upper] after refinement (decided by the midpoint)
-  /// The formula's truth in some initial state is not proved: a bound lies within the error bound there
-  /// even at `min_precision` (`holds` is then the midpoint's answer). Queries: always false.
-  bool undecided = false;
-  real precision = 0.0;            ///< the precision finally used (tighter than asked after refinement)
-  check_status status = check_status::exact;
-  std::size_t iterations = 0;      ///< sweeps or matrix–vector products, in all
-  std::size_t num_states = 0;
-  double time_s = 0.0;             ///< wall time of the check
-};
-
 namespace detail {
-
-struct interval_values {
-  std::vector<real> lo, hi;
-};
-
-/// A chain's transitions restricted to a subset, renumbered: the rows the numerical loops stream.
-struct local_matrix {
-  std::vector<state_index> global;  ///< local → global index
-  std::vector<std::size_t> offsets{0};
-  std::vector<state_index> columns;  ///< local columns
-  std::vector<real> values;
-  std::vector<real> b;               ///< constant part of each row
-};
 
 template <class D>
 class checker {
@@ -154,34 +82,23 @@ class checker {
     const pctl::state_formula& f = *property.formula;
     r.is_query = property.is_query();
     interval_values v;
+    state_set unknown(n_);
     if (r.is_query) {
       v = quantity(f);
     } else {
       truth t = satisfy3(f);
       r.satisfied = std::move(t.yes);
-      for (auto [s, p] : dtmc_.initial_distribution())
-        if (p > 0.0 && t.unknown.contains(s)) r.undecided = true;
-      v.lo.resize(n_);
-      for (std::size_t s = 0; s < n_; ++s) v.lo[s] = r.satisfied.contains(s) ? 1.0 : 0.0;
-      v.hi = v.lo;
+      unknown = std::move(t.unknown);
+      v = indicator(r.satisfied);
     }
-    r.values.resize(n_);
-    for (std::size_t s = 0; s < n_; ++s) r.values[s] = midpoint(v.lo[s], v.hi[s]);
+    r.values = midpoints(v);
     r.holds = true;
-    for (auto [s, p] : dtmc_.initial_distribution()) {
-      if (!(p > 0.0)) continue;
-      r.value += p * r.values[s];
-      r.error_bound += p * half_width(v.lo[s], v.hi[s]);
-      if (!r.is_query && !r.satisfied.contains(s)) r.holds = false;
-    }
-    if (std::isinf(r.value) && std::isfinite(r.error_bound)) r.error_bound = 0.0;
-    r.lower = std::move(v.lo);
-    r.upper = std::move(v.hi);
+    for (auto [s, p] : dtmc_.initial_distribution())
+      if (p > 0.0)
+        add_initial_state(r, p, r.values[s], half_width(v.lo[s], v.hi[s]), !r.is_query && !r.satisfied.contains(s),
+                          unknown.contains(s));
     r.undecided_states = undecided_;
-    r.precision = precision_;
-    r.status = status_;
-    r.iterations = iterations_;
-    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    finish_result(r, std::move(v), precision_, status_, iterations_, start);
     return r;
   }
 
@@ -192,11 +109,6 @@ class checker {
     else return view_;
   }
   static std::string number_text(real x) { return pctl::detail::number_text(x); }
-  static real midpoint(real lo, real hi) { return lo == hi ? lo : lo + (hi - lo) / 2; }
-  static real half_width(real lo, real hi) {
-    if (std::isinf(lo) && std::isinf(hi)) return 0.0;
-    return (hi - lo) / 2;
-  }
   static error located(const pctl::state_formula& f, std::string message, std::string expected = "",
                        std::string hint = "") {
     return error({.message = std::move(message), .where = {"property", 1, f.column}, .expected = std::move(expected),
@@ -207,9 +119,7 @@ class checker {
     if (!reverse_) reverse_ = make_reverse_dtmc(graph());
     return *reverse_;
   }
-  void note(check_status s) {
-    if (static_cast<int>(s) > static_cast<int>(status_)) status_ = s;
-  }
+  void note(check_status s) { status_ = worse(status_, s); }
 
   // ---- state formulas ----
   /// Three-valued truth: `yes` as decided (by the midpoint where the bounds do not decide), and the
@@ -266,30 +176,16 @@ class checker {
       }
       case k::probability:
       case k::reward: {
-        // Refine while some state's bounds straddle the bound and the precision may still shrink.
-        interval_values v;
         const std::size_t undecided_before = undecided_;  // nested formulas count once
-        for (;;) {
-          undecided_ = undecided_before;
-          v = quantity(f);
-          bool straddles = false;
-          for (std::size_t s = 0; s < n_ && !straddles; ++s)
-            straddles = pctl::satisfies(v.lo[s], f.cmp, f.bound) != pctl::satisfies(v.hi[s], f.cmp, f.bound);
-          if (!straddles || precision_ <= options_.min_precision) break;
-          precision_ = std::max(precision_ / 1000, options_.min_precision);
-        }
-        truth out{state_set(n_), state_set(n_)};
-        for (std::size_t s = 0; s < n_; ++s) {
-          const bool lo_holds = pctl::satisfies(v.lo[s], f.cmp, f.bound), hi_holds = pctl::satisfies(v.hi[s], f.cmp, f.bound);
-          bool holds = lo_holds;
-          if (lo_holds != hi_holds) {
-            ++undecided_;
-            out.unknown.insert(s);
-            holds = pctl::satisfies(midpoint(v.lo[s], v.hi[s]), f.cmp, f.bound);
-          }
-          if (holds) out.yes.insert(s);
-        }
-        return out;
+        const interval_values v = refine(
+            [&] {
+              undecided_ = undecided_before;
+              return quantity(f);
+            },
+            [&](const interval_values& x) { return straddles(x, f); }, precision_, options_.min_precision);
+        decision d = decide(v, f);
+        undecided_ += d.undecided;
+        return {std::move(d.yes), std::move(d.unknown)};
       }
     }
     return {none, none};
@@ -358,37 +254,73 @@ class checker {
     return {};
   }
 
-  /// P(X target) per state: exact.
+  /// P(X target) per state: one product, exact.
   interval_values next(const state_set& target) {
+    std::vector<real> x(n_, 0.0);
+    target.for_each([&](std::size_t s) { x[s] = 1.0; });
+    return steps(whole_chain(std::vector<real>(n_, 0.0)), std::move(x), {.steps = 1, .clamp_to_one = true});
+  }
+
+  interval_values bounded_until(const state_set& phi, const state_set& psi, std::uint64_t k) {
+    // A few steps: iterate on the whole chain (ψ rows fixed at 1, rows outside φ at 0) in place of the
+    // maybe states (prob0 would cost more than the steps themselves).
+    if (k <= 32) {
+      std::vector<real> b(n_, 0.0);
+      psi.for_each([&](std::size_t s) { b[s] = 1.0; });
+      state_set rows = phi;
+      rows.subtract(psi);
+      std::vector<real> x = b;
+      return steps(whole_chain(std::move(b), &rows), std::move(x), {.steps = k, .clamp_to_one = true});
+    }
+    const state_set no = prob0(reverse(), phi, psi);
     interval_values v;
     v.lo.assign(n_, 0.0);
-    for (state_index s = 0; s < n_; ++s) {
-      real sum = 0.0;
-      for_each_successor(graph(), s, [&](state_index t, real q) {
-        if (target.contains(t)) sum += q;
-      });
-      v.lo[s] = std::min(sum, real{1});
+    psi.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
+    state_set maybe = no.complement();
+    maybe.subtract(psi);
+    const std::vector<state_index> order = maybe.members();
+    if (!order.empty() && k > 0) {
+      const engine::fixpoint_system m = make_fixpoint_system(order, {0, order.size()}, &psi);
+      std::vector<real> x(order.size(), 0.0);
+      iterations_ += engine::repeated_multiply(m, x, {.steps = k, .stop_at_fixed_point = true});
+      for (std::size_t i = 0; i < order.size(); ++i) v.lo[order[i]] = std::min(x[i], real{1});
     }
     v.hi = v.lo;
-    ++iterations_;
     return v;
   }
 
-  /// Builds the rows of `subset` in `order` (global indices), with columns into the subset,
-  /// b(s) = Σ_{t ∈ one} P(s,t) plus `constant[s]` when given.
-  local_matrix restrict(const std::vector<state_index>& order, const state_set* one,
-                        const std::vector<real>* constant = nullptr) {
-    local_matrix m;
-    m.global = order;
-    std::vector<state_index> local(n_, std::numeric_limits<state_index>::max());
-    for (std::size_t i = 0; i < order.size(); ++i) local[order[i]] = static_cast<state_index>(i);
-    m.b.assign(order.size(), 0.0);
-    m.offsets.reserve(order.size() + 1);
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      const state_index s = order[i];
+  interval_values until(const state_set& phi, const state_set& psi) {
+    const reverse_dtmc& rev = reverse();
+    const state_set no = prob0(rev, phi, psi);
+    const state_set yes = prob1(rev, phi, psi, no);
+    interval_values v;
+    v.lo.assign(n_, 0.0);
+    yes.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
+    v.hi = v.lo;
+    state_set maybe = no.complement();
+    maybe.subtract(yes);
+    if (maybe.none()) return v;
+    return solve_maybe(maybe, &yes, nullptr, engine::quantity_kind::probability, std::move(v));
+  }
+
+  // ---- equation systems and the engines ----
+  /// The rows of `order` (chain states), columns into `order`, b(s) = `constant[s]` (when given) plus
+  /// Σ_{t ∈ one} P(s,t); `components` are the row ranges (engine/fixpoint_system.hpp).
+  engine::fixpoint_system make_fixpoint_system(std::vector<state_index> order, std::vector<std::size_t> components,
+                                               const state_set* one, const std::vector<real>* constant = nullptr) {
+    engine::fixpoint_system m;
+    m.global = std::move(order);
+    m.components = std::move(components);
+    constexpr state_index outside = std::numeric_limits<state_index>::max();
+    std::vector<state_index> local(n_, outside);
+    for (std::size_t i = 0; i < m.size(); ++i) local[m.global[i]] = static_cast<state_index>(i);
+    m.b.assign(m.size(), 0.0);
+    m.offsets.reserve(m.size() + 1);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const state_index s = m.global[i];
       real b = constant ? (*constant)[s] : 0.0;
       for_each_successor(graph(), s, [&](state_index t, real q) {
-        if (local[t] != std::numeric_limits<state_index>::max()) {
+        if (local[t] != outside) {
           m.columns.push_back(local[t]);
           m.values.push_back(q);
         } else if (one && one->contains(t)) {
@@ -401,52 +333,59 @@ class checker {
     return m;
   }
 
-  interval_values bounded_until(const state_set& phi, const state_set& psi, std::uint64_t k) {
-    // A few steps: iterate on the whole chain in place of the rows (the precomputation and the
-    // restricted copy would cost more than the steps themselves).
-    if (k <= 32) {
-      std::vector<real> x(n_, 0.0), y(n_, 0.0);
-      psi.for_each([&](std::size_t s) { x[s] = 1.0; });
-      for (std::uint64_t step = 0; step < k; ++step) {
-        for (state_index s = 0; s < n_; ++s) {
-          if (psi.contains(s)) {
-            y[s] = 1.0;
-          } else if (!phi.contains(s)) {
-            y[s] = 0.0;
-          } else {
-            real sum = 0.0;
-            for_each_successor(graph(), s, [&](state_index t, real q) { sum += q * x[t]; });
-            y[s] = std::min(sum, real{1});
-          }
-        }
-        x.swap(y);
-        ++iterations_;
-      }
-      return {x, x};
+  /// Every state a row, in the chain's numbering: the matrix itself for the bounded operators (its rows
+  /// outside `rows`, when given, are constants b).
+  engine::fixpoint_system whole_chain(std::vector<real> b, const state_set* rows = nullptr) {
+    engine::fixpoint_system m;
+    m.global.resize(n_);
+    std::iota(m.global.begin(), m.global.end(), state_index{0});
+    m.components = {0, n_};
+    m.b = std::move(b);
+    m.offsets.reserve(n_ + 1);
+    for (state_index s = 0; s < n_; ++s) {
+      if (!rows || rows->contains(s))
+        for_each_successor(graph(), s, [&](state_index t, real q) {
+          m.columns.push_back(t);
+          m.values.push_back(q);
+        });
+      m.offsets.push_back(m.columns.size());
     }
-    const state_set no = prob0(reverse(), phi, psi);
-    interval_values v;
-    v.lo.assign(n_, 0.0);
-    psi.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
-    state_set maybe = no.complement();
-    maybe.subtract(psi);
-    const std::vector<state_index> order = maybe.members();
-    if (!order.empty() && k > 0) {
-      const local_matrix m = restrict(order, &psi);
-      std::vector<real> x(order.size(), 0.0), y(order.size());
-      for (std::uint64_t step = 0; step < k; ++step) {
-        for (std::size_t i = 0; i < order.size(); ++i) {
-          real sum = m.b[i];
-          for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) sum += m.values[e] * x[m.columns[e]];
-          y[i] = sum;
-        }
-        x.swap(y);
-        ++iterations_;
-        if (x == y) break;  // a fixed point: more steps change nothing (exact comparison on purpose)
-      }
-      for (std::size_t i = 0; i < order.size(); ++i) v.lo[order[i]] = std::min(x[i], real{1});
+    return m;
+  }
+
+  /// `repeated_multiply` from `x`: exact intervals.
+  interval_values steps(const engine::fixpoint_system& m, std::vector<real> x, const engine::step_settings& settings) {
+    iterations_ += engine::repeated_multiply(m, x, settings);
+    return {x, x};
+  }
+
+  /// The one place an engine is chosen.
+  engine::interval_solution solve(const engine::fixpoint_system& m, engine::quantity_kind kind) {
+    const engine::engine_settings settings{precision_, options_.max_iterations, kind};
+    engine::interval_solution x;
+    switch (options_.method) {
+      case solution_method::sparse_lu: x = engine::sparse_lu(m, settings); break;
+      case solution_method::interval_iteration: x = engine::interval_iteration(m, settings); break;
     }
-    v.hi = v.lo;
+    note(x.status);
+    iterations_ += x.iterations;
+    return x;
+  }
+
+  /// The maybe states' system (b from `one` and `constant`), solved, scattered into `v`.
+  interval_values solve_maybe(const state_set& maybe, const state_set* one, const std::vector<real>* constant,
+                              engine::quantity_kind kind, interval_values v) {
+    // LU ignores the component order: it is not computed for it.
+    auto [order, bounds] = options_.method == solution_method::sparse_lu
+                               ? std::pair{maybe.members(), std::vector<std::size_t>{0, maybe.count()}}
+                               : components(maybe);
+    const engine::fixpoint_system m = make_fixpoint_system(std::move(order), std::move(bounds), one, constant);
+    const engine::interval_solution x = solve(m, kind);
+    const bool probabilities = kind == engine::quantity_kind::probability;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      v.lo[m.global[i]] = probabilities ? std::clamp(x.lo[i], real{0}, real{1}) : x.lo[i];
+      v.hi[m.global[i]] = probabilities ? std::clamp(x.hi[i], real{0}, real{1}) : x.hi[i];
+    }
     return v;
   }
 
@@ -471,92 +410,6 @@ class checker {
     for (std::size_t c = 0; c < count; ++c)
       if (start[c + 1] > start[c]) bounds.push_back(start[c + 1]);
     return {std::move(order), std::move(bounds)};
-  }
-
-  interval_values until(const state_set& phi, const state_set& psi) {
-    const reverse_dtmc& rev = reverse();
-    const state_set no = prob0(rev, phi, psi);
-    const state_set yes = prob1(rev, phi, psi, no);
-    interval_values v;
-    v.lo.assign(n_, 0.0);
-    yes.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
-    v.hi = v.lo;
-    state_set maybe = no.complement();
-    maybe.subtract(yes);
-    if (maybe.none()) return v;
-    if (options_.method == solution_method::sparse_lu) {
-      const local_matrix m = restrict(maybe.members(), &yes);
-      solve_lu(m, v, true);
-      return v;
-    }
-    auto [order, bounds] = components(maybe);
-    const local_matrix m = restrict(order, &yes);
-    std::vector<real> lo(order.size(), 0.0), hi(order.size(), 1.0);
-    for (std::size_t c = 0; c + 1 < bounds.size(); ++c) solve_probability_component(m, bounds[c], bounds[c + 1], lo, hi);
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      v.lo[order[i]] = std::clamp(lo[i], real{0}, real{1});
-      v.hi[order[i]] = std::clamp(hi[i], real{0}, real{1});
-    }
-    return v;
-  }
-
-  // Exact solve of a one-state component; true when it was one.
-  static bool solve_trivial(const local_matrix& m, std::size_t i, std::vector<real>& lo, std::vector<real>& hi) {
-    real self = 0.0, sum_lo = m.b[i], sum_hi = m.b[i];
-    for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
-      const state_index j = m.columns[e];
-      if (j == i) {
-        self += m.values[e];
-      } else {
-        sum_lo += m.values[e] * lo[j];
-        sum_hi += m.values[e] * hi[j];
-      }
-    }
-    if (self == 0.0) {
-      lo[i] = sum_lo;
-      hi[i] = sum_hi;
-    } else {
-      lo[i] = sum_lo / (1.0 - self);
-      hi[i] = sum_hi / (1.0 - self);
-    }
-    return true;
-  }
-
-  void solve_probability_component(const local_matrix& m, std::size_t first, std::size_t last, std::vector<real>& lo,
-                                   std::vector<real>& hi) {
-    if (last - first == 1) {
-      solve_trivial(m, first, lo, hi);
-      return;
-    }
-    note(check_status::converged);
-    for (std::size_t i = first; i < last; ++i) lo[i] = 0.0, hi[i] = 1.0;
-    const real target = 2 * precision_;
-    for (std::size_t it = 0;; ++it) {
-      if (it >= options_.max_iterations) {
-        note(check_status::iteration_limit);
-        return;
-      }
-      real width = 0.0;
-      bool moved = false;
-      for (std::size_t i = first; i < last; ++i) {
-        real l = m.b[i], h = m.b[i];
-        for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
-          l += m.values[e] * lo[m.columns[e]];
-          h += m.values[e] * hi[m.columns[e]];
-        }
-        // Gauss–Seidel in place; both sequences stay sound bounds (monotone operator, sound start).
-        if (l > lo[i]) lo[i] = l, moved = true;
-        if (h < hi[i]) hi[i] = h, moved = true;
-        width = std::max(width, hi[i] - lo[i]);
-      }
-      ++iterations_;
-      if (width <= target) return;
-      // Both sequences stuck in floating point (a precision near rounding): more sweeps change nothing.
-      if (!moved) {
-        note(check_status::iteration_limit);
-        return;
-      }
-    }
   }
 
   // ---- rewards ----
@@ -622,33 +475,10 @@ class checker {
   interval_values reward(const pctl::state_formula& f) {
     using k = pctl::reward_formula::kind;
     switch (f.reward.op) {
-      case k::cumulative: {
-        const std::vector<real> r = per_state_rewards(f, false);
-        std::vector<real> x(n_, 0.0), y(n_);
-        for (std::uint64_t step = 0; step < f.reward.steps; ++step) {
-          for (state_index s = 0; s < n_; ++s) {
-            real sum = r[s];
-            for_each_successor(graph(), s, [&](state_index t, real q) { sum += q * x[t]; });
-            y[s] = sum;
-          }
-          x.swap(y);
-          ++iterations_;
-        }
-        return {x, x};
-      }
-      case k::instantaneous: {
-        std::vector<real> x = per_state_rewards(f, true), y(n_);
-        for (std::uint64_t step = 0; step < f.reward.steps; ++step) {
-          for (state_index s = 0; s < n_; ++s) {
-            real sum = 0.0;
-            for_each_successor(graph(), s, [&](state_index t, real q) { sum += q * x[t]; });
-            y[s] = sum;
-          }
-          x.swap(y);
-          ++iterations_;
-        }
-        return {x, x};
-      }
+      case k::cumulative:
+        return steps(whole_chain(per_state_rewards(f, false)), std::vector<real>(n_, 0.0), {.steps = f.reward.steps});
+      case k::instantaneous:
+        return steps(whole_chain(std::vector<real>(n_, 0.0)), per_state_rewards(f, true), {.steps = f.reward.steps});
       case k::reachability: break;
     }
     const std::vector<real> r = per_state_rewards(f, false);
@@ -674,146 +504,7 @@ class checker {
     state_set maybe = sure;
     maybe.subtract(psi);
     if (maybe.none()) return v;
-    if (options_.method == solution_method::sparse_lu) {
-      const local_matrix m = restrict(maybe.members(), nullptr, &r);
-      solve_lu(m, v, false);
-      return v;
-    }
-    auto [order, bounds] = components(maybe);
-    const local_matrix m = restrict(order, nullptr, &r);
-    std::vector<real> lo(order.size(), 0.0), hi(order.size(), 0.0);
-    for (std::size_t c = 0; c + 1 < bounds.size(); ++c) solve_reward_component(m, bounds[c], bounds[c + 1], lo, hi);
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      v.lo[order[i]] = lo[i];
-      v.hi[order[i]] = hi[i];
-    }
-    return v;
-  }
-
-  // Sound value iteration on one component (Jacobi form, as the bounds require).
-  void solve_reward_component(const local_matrix& m, std::size_t first, std::size_t last, std::vector<real>& lo,
-                              std::vector<real>& hi) {
-    if (last - first == 1) {
-      solve_trivial(m, first, lo, hi);
-      return;
-    }
-    note(check_status::converged);
-    const std::size_t size = last - first;
-    std::vector<real> b_lo(size), b_hi(size);
-    for (std::size_t i = first; i < last; ++i) {
-      real l = m.b[i], h = m.b[i];
-      for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
-        const std::size_t j = m.columns[e];
-        if (j < first || j >= last) l += m.values[e] * lo[j], h += m.values[e] * hi[j];
-      }
-      b_lo[i - first] = l;
-      b_hi[i - first] = h;
-    }
-    std::vector<real> x_lo(size, 0.0), x_hi(size, 0.0), y(size, 1.0), n_lo(size), n_hi(size), n_y(size);
-    const real target = 2 * precision_;
-    for (std::size_t it = 0;; ++it) {
-      if (it >= options_.max_iterations) {
-        note(check_status::iteration_limit);
-        for (std::size_t i = 0; i < size; ++i) {
-          lo[first + i] = x_lo[i];  // x_k is a lower bound for non-negative rewards
-          hi[first + i] = std::numeric_limits<real>::infinity();
-        }
-        return;
-      }
-      for (std::size_t i = 0; i < size; ++i) {
-        real l = b_lo[i], h = b_hi[i], stay = 0.0;
-        const std::size_t row = first + i;
-        for (std::size_t e = m.offsets[row]; e < m.offsets[row + 1]; ++e) {
-          const std::size_t j = m.columns[e];
-          if (j < first || j >= last) continue;
-          l += m.values[e] * x_lo[j - first];
-          h += m.values[e] * x_hi[j - first];
-          stay += m.values[e] * y[j - first];
-        }
-        n_lo[i] = l, n_hi[i] = h, n_y[i] = stay;
-      }
-      x_lo.swap(n_lo), x_hi.swap(n_hi), y.swap(n_y);
-      ++iterations_;
-      real min_ratio = std::numeric_limits<real>::infinity(), max_ratio = 0.0;
-      bool bounded = true;
-      for (std::size_t i = 0; i < size; ++i) {
-        if (!(y[i] < 1.0)) {
-          bounded = false;
-          break;
-        }
-        min_ratio = std::min(min_ratio, x_lo[i] / (1.0 - y[i]));
-        max_ratio = std::max(max_ratio, x_hi[i] / (1.0 - y[i]));
-      }
-      if (!bounded) continue;
-      real width = 0.0;
-      for (std::size_t i = 0; i < size; ++i)
-        width = std::max(width, (x_hi[i] + y[i] * max_ratio) - (x_lo[i] + y[i] * min_ratio));
-      // Stuck in floating point (a precision near rounding): the bounds are as tight as they get.
-      const bool stuck = x_lo == n_lo && x_hi == n_hi && y == n_y;
-      if (width <= target || stuck) {
-        if (stuck) note(check_status::iteration_limit);
-        for (std::size_t i = 0; i < size; ++i) {
-          lo[first + i] = x_lo[i] + y[i] * min_ratio;
-          hi[first + i] = x_hi[i] + y[i] * max_ratio;
-        }
-        return;
-      }
-    }
-  }
-
-  // ---- exact option ----
-  void solve_lu(const local_matrix& m, interval_values& v, bool probabilities) {
-    note(check_status::converged);
-    const auto size = static_cast<Eigen::Index>(m.global.size());
-    std::vector<Eigen::Triplet<real>> triplets;
-    triplets.reserve(m.values.size() + m.global.size());
-    for (Eigen::Index i = 0; i < size; ++i) {
-      triplets.emplace_back(i, i, 1.0);
-      for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e)
-        triplets.emplace_back(i, static_cast<Eigen::Index>(m.columns[e]), -m.values[e]);
-    }
-    Eigen::SparseMatrix<real> a(size, size);
-    a.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SparseLU<Eigen::SparseMatrix<real>> lu;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success) throw error("sparse LU failed: the equation system is singular");
-    const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(m.b.data(), size);
-    const Eigen::VectorXd x = lu.solve(b);
-    const Eigen::VectorXd z = lu.solve(Eigen::VectorXd::Ones(size));  // expected steps inside the maybe states
-    ++iterations_;
-    // Certificate: with F(y) = b + A y, F(x + δz) ≤ x + δz and F(x − δz) ≥ x − δz prove x* ∈ [x − δz, x + δz].
-    auto apply = [&](const Eigen::VectorXd& y) {
-      Eigen::VectorXd out(size);
-      for (Eigen::Index i = 0; i < size; ++i) {
-        real sum = m.b[i];
-        for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) sum += m.values[e] * y[m.columns[e]];
-        out[i] = sum;
-      }
-      return out;
-    };
-    const Eigen::VectorXd residual = apply(x) - x;
-    real delta = residual.cwiseAbs().maxCoeff() + std::numeric_limits<real>::min();
-    bool proved = false;
-    for (int attempt = 0; attempt < 40 && !proved; ++attempt, delta *= 4) {
-      if ((z.array() <= 0).any()) break;
-      const Eigen::VectorXd up = x + delta * z, down = x - delta * z;
-      proved = ((apply(up) - up).array() <= 0).all() && ((apply(down) - down).array() >= 0).all();
-      if (proved) {
-        for (Eigen::Index i = 0; i < size; ++i) {
-          const state_index s = m.global[static_cast<std::size_t>(i)];
-          v.lo[s] = probabilities ? std::clamp(down[i], 0.0, 1.0) : std::max(down[i], 0.0);
-          v.hi[s] = probabilities ? std::clamp(up[i], 0.0, 1.0) : up[i];
-        }
-      }
-    }
-    if (!proved) {
-      note(check_status::iteration_limit);
-      for (Eigen::Index i = 0; i < size; ++i) {
-        const state_index s = m.global[static_cast<std::size_t>(i)];
-        v.lo[s] = probabilities ? 0.0 : 0.0;
-        v.hi[s] = probabilities ? 1.0 : std::numeric_limits<real>::infinity();
-      }
-    }
+    return solve_maybe(maybe, nullptr, &r, engine::quantity_kind::reward, std::move(v));
   }
 
   const D& dtmc_;

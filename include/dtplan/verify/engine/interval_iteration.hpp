@@ -1,0 +1,98 @@
+#pragma once
+/// \file
+/// `engine::interval_iteration(system, settings)`: the default engine. It walks the system's components
+/// sinks first; a one-state component is solved exactly (a division when it has a self-loop), so acyclic
+/// systems are solved exactly; a larger one by
+/// - interval iteration for probabilities: Gauss–Seidel sweeps of a lower vector from 0 and an upper
+///   vector from 1, both sound (a monotone operator from sound starts), stopped when they differ by at
+///   most 2·precision at every row, so the midpoint is within `precision` of the exact value (not a
+///   relative-change heuristic);
+/// - sound value iteration for expected rewards (sound_value_iteration.hpp), which has no upper start.
+/// Complexity: O(nnz) on acyclic parts; O(sweeps · nnz_C) on a cyclic component C.
+#include <dtplan/fwd.hpp>
+#include <dtplan/verify/engine/fixpoint_system.hpp>
+#include <dtplan/verify/engine/sound_value_iteration.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace dtplan::engine {
+
+/// Row i alone, exactly, from the bounds of the rows it points to (solved before it).
+inline void solve_one_state(const fixpoint_system& m, std::size_t i, std::vector<real>& lo, std::vector<real>& hi) {
+  real self = 0.0, sum_lo = m.b[i], sum_hi = m.b[i];
+  for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
+    const state_index j = m.columns[e];
+    if (j == i) {
+      self += m.values[e];
+    } else {
+      sum_lo += m.values[e] * lo[j];
+      sum_hi += m.values[e] * hi[j];
+    }
+  }
+  if (self == 0.0) {
+    lo[i] = sum_lo;
+    hi[i] = sum_hi;
+  } else {
+    lo[i] = sum_lo / (1.0 - self);
+    hi[i] = sum_hi / (1.0 - self);
+  }
+}
+
+/// Interval iteration on rows [first, last) of a probability system (see the file comment).
+inline component_outcome interval_iteration(const fixpoint_system& m, std::size_t first, std::size_t last,
+                                            const engine_settings& settings, std::vector<real>& lo,
+                                            std::vector<real>& hi) {
+  component_outcome out{check_status::converged, 0};
+  for (std::size_t i = first; i < last; ++i) lo[i] = 0.0, hi[i] = 1.0;
+  const real target = 2 * settings.precision;
+  for (std::size_t it = 0;; ++it) {
+    if (it >= settings.max_iterations) {
+      out.status = check_status::iteration_limit;
+      return out;
+    }
+    real width = 0.0;
+    bool moved = false;
+    for (std::size_t i = first; i < last; ++i) {
+      real l = m.b[i], h = m.b[i];
+      for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
+        l += m.values[e] * lo[m.columns[e]];
+        h += m.values[e] * hi[m.columns[e]];
+      }
+      // Gauss–Seidel in place; both sequences stay sound bounds (monotone operator, sound start).
+      if (l > lo[i]) lo[i] = l, moved = true;
+      if (h < hi[i]) hi[i] = h, moved = true;
+      width = std::max(width, hi[i] - lo[i]);
+    }
+    ++out.iterations;
+    if (width <= target) return out;
+    // Both sequences stuck in floating point (a precision near rounding): more sweeps change nothing.
+    if (!moved) {
+      out.status = check_status::iteration_limit;
+      return out;
+    }
+  }
+}
+
+/// The whole system, component by component (see the file comment).
+[[nodiscard]] inline interval_solution interval_iteration(const fixpoint_system& m, const engine_settings& settings) {
+  const bool probabilities = settings.kind == quantity_kind::probability;
+  interval_solution out;
+  out.lo.assign(m.size(), 0.0);
+  out.hi.assign(m.size(), probabilities ? 1.0 : 0.0);
+  for (std::size_t c = 0; c + 1 < m.components.size(); ++c) {
+    const std::size_t first = m.components[c], last = m.components[c + 1];
+    if (last - first == 1) {
+      solve_one_state(m, first, out.lo, out.hi);
+      continue;
+    }
+    const component_outcome o = probabilities ? interval_iteration(m, first, last, settings, out.lo, out.hi)
+                                              : sound_value_iteration(m, first, last, settings, out.lo, out.hi);
+    out.status = worse(out.status, o.status);
+    out.iterations += o.iterations;
+  }
+  return out;
+}
+
+}  // namespace dtplan::engine
