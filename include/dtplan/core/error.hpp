@@ -18,10 +18,15 @@ struct source_location {
 
   /// "file:line:col", leaving out the parts that are unknown.
   [[nodiscard]] std::string to_string() const {
+    // Appended piece by piece: GCC 12's -Wrestrict misfires on `"literal" + std::string&&`.
     std::string out = file;
     if (line != 0) {
-      out += (out.empty() ? "line " : ":") + std::to_string(line);
-      if (column != 0) out += ":" + std::to_string(column);
+      out += out.empty() ? "line " : ":";
+      out += std::to_string(line);
+      if (column != 0) {
+        out += ':';
+        out += std::to_string(column);
+      }
     }
     return out;
   }
@@ -33,7 +38,12 @@ class error : public std::runtime_error {
  public:
   struct details {
     std::string message;
-    source_location where{};
+    // Value-initialised, not `where{}`: GCC 12 (not clang) destroys a member aggregate that was
+    // brace-initialised from its default member initializer twice when a later member's
+    // initialisation throws (a std::bad_alloc building `found` or `hint`), the cause of its
+    // -Wmaybe-uninitialized warnings at every `error({.message = ..., .found = ...})`. A caller
+    // that gives the position writes `.where = source_location{...}` for the same reason.
+    source_location where = source_location();
     std::string expected{};
     std::string found{};
     std::string hint{};
@@ -56,9 +66,18 @@ class error : public std::runtime_error {
     std::string out = d.where.to_string();
     if (!out.empty()) out += ": ";
     out += d.message;
-    if (!d.expected.empty()) out += (d.message.empty() ? "expected " : ": expected ") + d.expected;
-    if (!d.found.empty()) out += (d.expected.empty() ? ": found " : ", found ") + d.found;
-    if (!d.hint.empty()) out += "; hint: " + d.hint;
+    if (!d.expected.empty()) {
+      out += d.message.empty() ? "expected " : ": expected ";
+      out += d.expected;
+    }
+    if (!d.found.empty()) {
+      out += d.expected.empty() ? ": found " : ", found ";
+      out += d.found;
+    }
+    if (!d.hint.empty()) {
+      out += "; hint: ";
+      out += d.hint;
+    }
     return out;
   }
 
