@@ -17,6 +17,7 @@
 /// obsValue the index of the observed part.
 #include <dtplan/core/error.hpp>
 #include <dtplan/fwd.hpp>
+#include <dtplan/io/detail/xml.hpp>
 #include <dtplan/io/detail_text.hpp>
 #include <dtplan/policy/alpha_vector_policy.hpp>
 
@@ -67,13 +68,7 @@ class appl_policy_reader {
       : file_(std::move(file)), options_(options) {}
 
   alpha_vector_policy read(std::string_view text) {
-    ptree doc;
-    try {
-      std::istringstream in{std::string(text)};
-      boost::property_tree::read_xml(in, doc);
-    } catch (const boost::property_tree::xml_parser_error& e) {
-      throw error({.message = "malformed XML: " + e.message(), .where = {.file = file_, .line = e.line()}});
-    }
+    const ptree doc = read_xml_tree(text, file_);
     const auto policy = doc.get_child_optional("Policy");
     if (!policy) fail("the document", "no <Policy> root element", "an APPL .policy file");
     const auto set = policy->get_child_optional("AlphaVector");
@@ -133,13 +128,7 @@ class appl_policy_reader {
  private:
   [[noreturn]] void fail(const std::string& element, std::string message, std::string expected = {},
                          std::string found = {}) const {
-    throw error({.message = "in " + element + ": " + message, .where = {.file = file_},
-                 .expected = std::move(expected), .found = std::move(found)});
-  }
-  static std::string trimmed(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return {};
-    return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+    fail_in_element(file_, element, std::move(message), std::move(expected), std::move(found));
   }
   std::size_t count(const ptree& t, const char* attribute, const std::string& where, std::size_t minimum) const {
     const auto text = t.get_optional<std::string>(std::string("<xmlattr>.") + attribute);

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Internal helpers shared by the file readers and writers of io/: reading a whole
-/// file, a memory-mapped view of one, writing through a temporary file, and exact number formatting.
+/// Internal helpers shared by the file readers and writers of io/: reading a whole file (the one
+/// way every reader does, `.gz` included), a memory-mapped view of one, writing through a temporary
+/// file, and exact number formatting.
 #include <dtplan/core/error.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/io/atomic_file.hpp>
@@ -30,11 +31,44 @@
 
 namespace dtplan::io_detail {
 
-/// The whole file as a string; throws `error` naming the file when it cannot be read.
-inline std::string read_whole_file(const std::filesystem::path& path) {
+/// The whole output of `gzip -dc path`, the text of a compressed file; no compression library needed.
+inline std::string read_gzip_file(const std::filesystem::path& path) {
+  std::string quoted = "'";
+  for (char c : path.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  const std::string command = "gzip -dc " + quoted + " 2>/dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) throw error({.message = "cannot run gzip to decompress", .where = {path.string()}});
+  std::string out;
+  {
+    // The gzip trailer holds the uncompressed size modulo 2^32: reserve it, so the text is not copied as it grows.
+    std::ifstream raw(path, std::ios::binary | std::ios::ate);
+    if (raw && raw.tellg() >= 4) {
+      raw.seekg(-4, std::ios::end);
+      unsigned char size[4] = {};
+      raw.read(reinterpret_cast<char*>(size), 4);
+      out.reserve(std::size_t{size[0]} | std::size_t{size[1]} << 8 | std::size_t{size[2]} << 16 | std::size_t{size[3]} << 24);
+    }
+  }
+  char buffer[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, got);
+  if (::pclose(pipe) != 0)
+    throw error({.message = "gzip could not decompress the file", .where = {path.string()},
+                 .hint = "is it a gzip file, and is gzip installed?"});
+  return out;
+}
+
+/// The whole file as a string; throws `error` naming the file when it cannot be read. A `.gz` file is
+/// read through gzip, and `x` is read as `x.gz` when only the latter exists (PRISM's and Storm's
+/// exports are often kept compressed). Files that are not regular (pipes, /dev/stdin) are read too.
+inline std::string read_whole_file(const std::filesystem::path& given) {
+  std::filesystem::path path = given;
+  if (!std::filesystem::exists(path) && std::filesystem::exists(path.string() + ".gz")) path += ".gz";
+  if (path.extension() == ".gz" && std::filesystem::is_regular_file(path)) return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw error({.message = "cannot open file", .where = {.file = path.string()},
+  if (!in || std::filesystem::is_directory(path))
+    throw error({.message = "cannot open the file", .where = {.file = path.string()},
                  .hint = "check that the file exists and is readable"});
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);

@@ -276,7 +276,7 @@ void write_drn(std::ostream& out, const D& d, std::span<const prism_reward_struc
 
 /// Reads a DRN file (`.gz` through gzip).
 [[nodiscard]] inline prism_model read_drn(const std::filesystem::path& path, const prism_read_options& options = {}) {
-  return parse_drn(detail::prism_text::read_whole_file(path), path.string(), options);
+  return parse_drn(io_detail::read_whole_file(path), path.string(), options);
 }
 
 }  // namespace dtplan
