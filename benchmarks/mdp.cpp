@@ -4,6 +4,11 @@
 //   triad a = b + s·c over arrays of the same total size measured in the same run; counters:
 //   sweep_GBps (bytes of the CSR arrays, rewards and value vectors the sweep touches, per second),
 //   triad_GBps, bw_fraction = sweep / triad.
+// - bm_sweep_compact/<model>: the same sweep over `compact_mdp<float>` (8 bytes per non-zero, 32-bit
+//   offsets, the deficit term; solver/compact_value_iteration.hpp), with the same counters, and
+//   read_GBps / read_fraction against a STREAM-like dot product (reads only) over the same bytes.
+//   Built with OpenMP (bench_mdp_openmp), every sweep splits the states across OMP_NUM_THREADS threads,
+//   and so does the dot product: run with OMP_NUM_THREADS=1 and 2 for one and two cores.
 // - bm_solve/<model>/<algorithm>: end-to-end solve with a guaranteed ‖V − V*‖∞ ≤ 1e-6; counters:
 //   iterations, bound, aitoolbox_s (AI-Toolbox's ValueIteration time on the same instance, quiet-machine
 //   figures of ../shared/facts/aitoolbox.md), speedup = aitoolbox_s / time, mem_ratio = (model bytes +
@@ -11,7 +16,9 @@
 // The instances are regenerated from the specification (tests/solver/generators.hpp). The 10⁶-state
 // ones (1.5 GB and 0.15 GB of CSR) run only with DTPLAN_BENCH_LARGE=1 in the environment.
 #include <dtplan/model.hpp>
+#include <dtplan/model/compact_mdp.hpp>
 #include <dtplan/solver.hpp>
+#include <dtplan/solver/compact_value_iteration.hpp>
 
 #include "../tests/solver/generators.hpp"
 
@@ -128,6 +135,26 @@ double triad_bandwidth(double bytes) {
   return 3.0 * sizeof(double) * static_cast<double>(len) / best;
 }
 
+// Best-of-5 read bandwidth: a dot product of two arrays whose total size is `bytes` (split across threads
+// with OpenMP, as the sweeps are).
+double read_bandwidth(double bytes) {
+  const std::size_t len = static_cast<std::size_t>(bytes / (2 * sizeof(double))) + 1;
+  std::vector<double> a(len, 1.0), b(len, 0.5);
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    double sum = 0.0;
+    const auto n = static_cast<std::ptrdiff_t>(len);
+#if defined(_OPENMP)
+#pragma omp parallel for schedule(static) reduction(+ : sum)
+#endif
+    for (std::ptrdiff_t i = 0; i < n; ++i) sum += a[i] * b[i];
+    benchmark::DoNotOptimize(sum);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return 2.0 * sizeof(double) * static_cast<double>(len) / best;
+}
+
 void bm_sweep(benchmark::State& state) {
   const int i = static_cast<int>(state.range(0));
   if (skip_large(state, i)) return;
@@ -155,17 +182,56 @@ void bm_sweep(benchmark::State& state) {
   state.counters["triad_GBps"] = triad / 1e9;
   state.counters["sweep_GBps"] = sweep_bw / 1e9;
   state.counters["bw_fraction"] = sweep_bw / triad;
+  const double read = read_bandwidth(bytes);
+  state.counters["read_GBps"] = read / 1e9;
+  state.counters["read_fraction"] = sweep_bw / read;
+  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
   state.SetLabel(instances[i].name);
 }
 
-enum algorithm { vi, gs, mpi, topo, pi };
-const char* const algorithm_names[] = {"vi", "gs", "mpi", "topological", "pi"};
+void bm_sweep_compact(benchmark::State& state) {
+  const int i = static_cast<int>(state.range(0));
+  if (skip_large(state, i)) return;
+  const compact_mdp<float> m(model(i));
+  const std::size_t n = m.num_states();
+  std::vector<real> v(n, 0.0), w(n);
+  std::vector<action_index> act(n);
+  const real gamma = m.discount();
+  for (int k = 0; k < 3; ++k) {  // warm, non-trivial values
+    detail::compact_jacobi_sweep(m, gamma, 0.0, v.data(), w.data(), act.data());
+    v.swap(w);
+  }
+  const double bytes = static_cast<double>(m.memory_bytes()) + static_cast<double>(n) * (sizeof(real) * 2 + sizeof(action_index));
+  const double triad = triad_bandwidth(bytes), read = read_bandwidth(bytes);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(detail::compact_jacobi_sweep(m, gamma, 10.0, v.data(), w.data(), act.data()));
+    benchmark::ClobberMemory();
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double sweep_bw = bytes * static_cast<double>(state.iterations()) / elapsed;
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes * static_cast<double>(state.iterations())));
+  state.counters["nnz"] = static_cast<double>(m.num_transitions());
+  state.counters["sweep_MB"] = bytes / 1e6;
+  state.counters["triad_GBps"] = triad / 1e9;
+  state.counters["sweep_GBps"] = sweep_bw / 1e9;
+  state.counters["bw_fraction"] = sweep_bw / triad;
+  state.counters["read_GBps"] = read / 1e9;
+  state.counters["read_fraction"] = sweep_bw / read;
+  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
+  state.SetLabel(instances[i].name);
+}
+
+enum algorithm { vi, gs, mpi, topo, pi, vi_float };
+const char* const algorithm_names[] = {"vi", "gs", "mpi", "topological", "pi", "vi_float"};
 
 void bm_solve(benchmark::State& state) {
   const int i = static_cast<int>(state.range(0));
   const auto alg = static_cast<algorithm>(state.range(1));
   if (skip_large(state, i)) return;
   const sparse_mdp& m = model(i);
+  // The float copy is made once, outside the timed solves (as a model is read once and solved often).
+  const std::unique_ptr<compact_mdp<float>> compact = alg == vi_float ? std::make_unique<compact_mdp<float>>(m) : nullptr;
   mdp_solution r;
   std::size_t peak = 0;
   for (auto _ : state) {
@@ -177,6 +243,7 @@ void bm_solve(benchmark::State& state) {
       case mpi: r = solve(policy_iteration{.epsilon = 1e-6, .evaluation_sweeps = 30}, m); break;
       case topo: r = solve(topological_value_iteration{.epsilon = 1e-6}, m); break;
       case pi: r = solve(policy_iteration{.epsilon = 1e-6, .exact_evaluation = true}, m); break;
+      case vi_float: r = solve(value_iteration{.epsilon = 1e-6}, *compact); break;
     }
     peak = std::max(peak, heap_peak.load() - base);
     benchmark::DoNotOptimize(r.values.data());
@@ -204,11 +271,12 @@ void sweep_args(benchmark::internal::Benchmark* b) {
 }
 void solve_args(benchmark::internal::Benchmark* b) {
   for (int i = 0; i < 6; ++i)
-    for (int a = 0; a < 5; ++a)
+    for (int a = 0; a < 6; ++a)
       if (a != pi || i == 3 || i == 4) b->Args({i, a});  // exact PI: the grids only (LU fill-in)
 }
 
 BENCHMARK(bm_sweep)->Apply(sweep_args)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(bm_sweep_compact)->Apply(sweep_args)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(bm_solve)->Apply(solve_args)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

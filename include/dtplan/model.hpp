@@ -3,6 +3,7 @@
 /// Module header: explicit models (sparse_mdp, sparse_pomdp, sparse_dtmc), their builders, check_model;
 /// composed tasks (mdp<Config>, pomdp<Config>), materialise and learn.
 #include <dtplan/model/check_model.hpp>
+#include <dtplan/model/compact_mdp.hpp>
 #include <dtplan/model/human_model.hpp>
 #include <dtplan/model/learn.hpp>
 #include <dtplan/model/materialise.hpp>

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// Module header: solvers. MDPs: value iteration (Jacobi, Gauss–Seidel), topological value
+/// Module header: solvers. MDPs: value iteration (Jacobi, Gauss–Seidel; over a compact float copy), topological value
 /// iteration, policy iteration (modified, exact), finite-horizon backward induction.
 #include <dtplan/solver/absorption.hpp>
 #include <dtplan/solver/bellman.hpp>
+#include <dtplan/solver/compact_value_iteration.hpp>
 #include <dtplan/solver/finite_horizon.hpp>
 #include <dtplan/solver/mdp_solution.hpp>
 #include <dtplan/solver/policy_evaluation.hpp>
