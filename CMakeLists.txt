@@ -13,6 +13,7 @@ option(DTPLAN_BUILD_EXAMPLES "Build the dtplan examples and command-line tool" $
 option(DTPLAN_BUILD_BENCHMARKS "Build the dtplan Google Benchmark suites" OFF)
 option(DTPLAN_BUILD_PYTHON "Build the Python package (python/: pybind11, numpy)" OFF)
 option(DTPLAN_INSTALL "Generate the install target" ${_dtplan_top})
+option(DTPLAN_CLI_UNITY_BUILD "Compile the dtplan tool's commands in two unity groups (examples/CMakeLists.txt), not one translation unit each" ON)
 option(DTPLAN_WITH_MPI "Build the MPI back end (include/dtplan/distributed/, Open MPI), its tests and the tool's mpirun paths" OFF)
 
 include(GNUInstallDirs)

@@ -7,6 +7,24 @@ add_executable(dtplan_cli ${_cli_sources})
 set_target_properties(dtplan_cli PROPERTIES OUTPUT_NAME dtplan RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(dtplan_cli PRIVATE dtplan::dtplan CLI11::CLI11)
 target_compile_options(dtplan_cli PRIVATE -Wall -Wextra)
+# Unity groups: the commands of a group instantiate much the same library (the model readers
+# and writers, the checker, the solvers, CLI11), which a translation unit per command parsed
+# and compiled at -O3 once per command. One translation unit per group does it once per
+# group. Two groups of about the same cost, so that two cores build the tool in the time of
+# one: "tasks", the commands that compose catch tasks (one instantiation of the pipeline per
+# task type), and "models", the commands on model files. A command file in no group builds on
+# its own, as does every file with -DDTPLAN_CLI_UNITY_BUILD=OFF.
+if(DTPLAN_CLI_UNITY_BUILD)
+  set_target_properties(dtplan_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set(_cli_group_tasks cmd_catch.cpp cmd_generate.cpp cmd_simulate_task.cpp)
+  set(_cli_group_models main.cpp cmd_arm.cpp cmd_check.cpp cmd_convert.cpp cmd_counterexample.cpp cmd_info.cpp
+                        cmd_policy_verify.cpp cmd_simulate.cpp cmd_solve.cpp solve_pomdp.cpp)
+  foreach(group IN ITEMS tasks models)
+    foreach(file IN LISTS _cli_group_${group})
+      set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/${file} PROPERTIES UNITY_GROUP ${group})
+    endforeach()
+  endforeach()
+endif()
 # With DTPLAN_WITH_MPI, `mpirun -np K dtplan solve|check ...` runs the distributed solvers (mpi_cli.hpp).
 if(DTPLAN_WITH_MPI)
   target_link_libraries(dtplan_cli PRIVATE dtplan::distributed)

@@ -29,6 +29,8 @@
 #include <vector>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_arm {
 
 using namespace dtplan;
 constexpr double deg = std::numbers::pi / 180;
@@ -184,4 +186,5 @@ const bool registered = dtplan::cli::register_command(
        ik->callback([req] { dtplan::cli::set_exit_status(run_ik(*req)); });
      }});
 
+}  // namespace cmd_arm
 }  // namespace

@@ -70,6 +70,8 @@
 #include <vector>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_catch {
 
 using namespace dtplan;
 namespace fs = std::filesystem;
@@ -111,9 +113,35 @@ std::pair<std::size_t, std::size_t> reachable_size(const D& chain) {
   return {states, transitions};
 }
 
+// What the MDP stages ask of the composed task, behind its type: they are compiled once, not
+// once for each of the task types a configuration can make.
+struct task_access {
+  std::function<std::string(state_index)> state_names;
+  std::function<std::string(action_index)> action_names;
+  std::function<bool(state_index)> unsafe, goal, end;
+  std::function<task_simulation_result(const deterministic_policy&, const task_simulation_options&)> simulate;
+
+  [[nodiscard]] std::string state_name(state_index s) const { return state_names(s); }
+  [[nodiscard]] std::string action_name(action_index a) const { return action_names(a); }
+  [[nodiscard]] bool is_unsafe(state_index s) const { return unsafe(s); }
+  [[nodiscard]] bool is_goal(state_index s) const { return goal(s); }
+  [[nodiscard]] bool is_end(state_index s) const { return end(s); }
+};
+
 template <class Task>
-int run_mdp(const catch_request& req, const task_config& config, const Task& task, const sparse_mdp& m,
-            const fs::path& base, nlohmann::json& report) {
+task_access access(const Task& task, const task_config& config, const std::string& agent) {
+  return {.state_names = [&task](state_index s) { return task.state_name(s); },
+          .action_names = [&task](action_index a) { return task.action_name(a); },
+          .unsafe = [&task](state_index s) { return task.is_unsafe(s); },
+          .goal = [&task](state_index s) { return task.is_goal(s); },
+          .end = [&task](state_index s) { return task.is_end(s); },
+          .simulate = [&task, &config, &agent](const deterministic_policy& policy, const task_simulation_options& o) {
+            return cli::run_simulation(task, config, agent, policy, o);
+          }};
+}
+
+int run_mdp(const catch_request& req, const task_access& task, const sparse_mdp& m, const fs::path& base,
+            nlohmann::json& report, const task_config& config) {
   // ---- solve
   stage("solve", "value iteration on " + std::to_string(m.num_states()) + " states");
   auto last = std::chrono::steady_clock::now();
@@ -264,7 +292,7 @@ int run_mdp(const catch_request& req, const task_config& config, const Task& tas
   o.seed = req.seed;
   o.traces = 10;
   stage("simulate", std::to_string(o.episodes) + " episodes, " + req.agent + " agent, sigma " + std::to_string(o.sigma) + " m");
-  const task_simulation_result r = cli::run_simulation(task, config, req.agent, final_policy, o);
+  const task_simulation_result r = task.simulate(final_policy, o);
   cli::write_traces(base.string() + ".traces.csv", r, task);
   const nlohmann::json sim = cli::simulation_json(r, o, req.agent);
   for (const char* key : {"catch_rate", "collision_rate", "steps_to_catch_mean", "steps_to_catch_median"})
@@ -393,7 +421,7 @@ int run(const catch_request& req) {
       if constexpr (is_authors_task<task_type>)
         status = cli::run_authors(config, task, tables, base, req.steps ? req.steps : 1000, req.epsilon, report);
       else
-        status = run_mdp(req, config, task, tables, base, report);
+        status = run_mdp(req, access(task, config, req.agent), tables, base, report, config);
     }
   });
   report["total_time_s"] = seconds_since(start);
@@ -456,4 +484,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([r] { dtplan::cli::set_exit_status(run(*r)); });
      }});
 
+}  // namespace cmd_catch
 }  // namespace

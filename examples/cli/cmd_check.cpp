@@ -47,6 +47,8 @@
 #include <vector>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_check {
 
 using namespace dtplan;
 
@@ -98,7 +100,7 @@ std::size_t lookup(const std::string& field, const std::vector<std::string>& nam
 
 randomised_policy read_policy(const std::string& path, const sparse_mdp& m) {
   std::ifstream in(path);
-  if (!in) throw error({.message = "cannot open the policy file", .where = {path}});
+  if (!in) throw error({.message = "cannot open the policy file", .where = source_location{path}});
   std::vector<sparse_distribution> rows(m.num_states());
   std::vector<bool> seen(m.num_states(), false);
   std::string line;
@@ -141,13 +143,13 @@ randomised_policy read_policy(const std::string& path, const sparse_mdp& m) {
   }
   for (state_index s = 0; s < m.num_states(); ++s) {
     if (!seen[s])
-      throw error({.message = "the policy has no action for state " + std::to_string(s), .where = {path},
+      throw error({.message = "the policy has no action for state " + std::to_string(s), .where = source_location{path},
                    .expected = "a row for each of the " + std::to_string(m.num_states()) + " states"});
     try {
       rows[s].check(1e-6);
     } catch (const error& e) {
       throw error({.message = "the action probabilities of state " + std::to_string(s) + " are not a distribution",
-                   .where = {path}, .expected = e.expected(), .found = e.found()});
+                   .where = source_location{path}, .expected = e.expected(), .found = e.found()});
     }
   }
   return randomised_policy(std::move(rows));
@@ -333,4 +335,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_check
 }  // namespace

@@ -25,6 +25,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_convert {
 
 using namespace dtplan;
 
@@ -36,12 +38,12 @@ int run(const convert_request& req) {
   const std::filesystem::path in = req.in, out = req.out;
   const std::string ext = io_detail::lower_extension(out);
   if (ext != ".pomdp" && ext != ".mdp" && ext != ".pomdpx")
-    throw error({.message = "unknown output format", .where = {.file = out.string()},
+    throw error({.message = "unknown output format", .where = source_location{.file = out.string()},
                  .expected = "an output file ending in .pomdp, .mdp or .pomdpx", .found = "'" + ext + "'"});
   std::error_code ec;
   if (std::filesystem::equivalent(in, out, ec) ||
       std::filesystem::weakly_canonical(in, ec) == std::filesystem::weakly_canonical(out, ec))
-    throw error({.message = "refusing to overwrite the input", .where = {.file = out.string()},
+    throw error({.message = "refusing to overwrite the input", .where = source_location{.file = out.string()},
                  .hint = "give a different output file"});
   cassandra_options options;
   options.on_warning = [](const std::string& w) { std::fprintf(stderr, "%s\n", w.c_str()); };
@@ -56,7 +58,7 @@ int run(const convert_request& req) {
   auto model = read_model(in, options);
   if (ext == ".pomdp") {
     if (model.index() != 1)
-      throw error({.message = "the input is an MDP; a .pomdp file needs observations", .where = {.file = in.string()},
+      throw error({.message = "the input is an MDP; a .pomdp file needs observations", .where = source_location{.file = in.string()},
                    .hint = "write .mdp, or .pomdpx for the fully observable form"});
     write_pomdp(std::get<sparse_pomdp>(model), out);
   } else if (ext == ".mdp") {
@@ -85,4 +87,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_convert
 }  // namespace

@@ -28,6 +28,8 @@
 #include <vector>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_counterexample {
 
 using namespace dtplan;
 
@@ -107,4 +109,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_counterexample
 }  // namespace

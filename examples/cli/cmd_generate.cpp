@@ -36,6 +36,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_generate {
 
 struct generate_options {
   std::string config;
@@ -198,4 +200,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([o] { run_generate(*o); });
      }});
 
+}  // namespace cmd_generate
 }  // namespace

@@ -34,6 +34,8 @@
 #include <vector>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_info {
 
 using namespace dtplan;
 
@@ -112,7 +114,7 @@ int run(const info_request& req) {
     model = flatten_pomdpx(*doc, path.string(), options);
   } else {
     if (req.factored_only)
-      throw error({.message = "--factored-only is for POMDPX files", .where = {.file = path.string()}});
+      throw error({.message = "--factored-only is for POMDPX files", .where = source_location{.file = path.string()}});
     model = io_detail::cassandra_parser(text, path.string(), options,
                                         [&mapped](const char* p) { mapped.release_before(p); })
                 .parse()
@@ -182,4 +184,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_info
 }  // namespace

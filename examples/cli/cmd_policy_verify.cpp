@@ -49,6 +49,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_policy_verify {
 
 using namespace dtplan;
 
@@ -59,7 +61,7 @@ sparse_pomdp read_pomdp_model(const std::string& path, std::shared_ptr<const sta
   auto read = read_model_with_slices(path);
   slices = read.slices;
   if (auto* m = std::get_if<sparse_pomdp>(&read.model)) return std::move(*m);
-  throw error({.message = "not a POMDP", .where = {path}, .expected = "a .pomdp or .pomdpx model",
+  throw error({.message = "not a POMDP", .where = source_location{path}, .expected = "a .pomdp or .pomdpx model",
                .hint = "policies of an MDP are checked with dtplan check --model M --policy P"});
 }
 
@@ -276,4 +278,5 @@ const bool registered_check = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run_check(*req)); });
      }});
 
+}  // namespace cmd_policy_verify
 }  // namespace

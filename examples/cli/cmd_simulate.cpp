@@ -23,6 +23,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_simulate {
 
 using namespace dtplan;
 
@@ -80,4 +82,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_simulate
 }  // namespace

@@ -24,6 +24,8 @@
 #include <string>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_simulate_task {
 
 struct simulate_request {
   std::string config, policy, agent = "grid", traces;
@@ -103,4 +105,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([r] { run(*r); });
      }});
 
+}  // namespace cmd_simulate_task
 }  // namespace

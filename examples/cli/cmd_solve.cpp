@@ -32,6 +32,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace cmd_solve {
 
 using namespace dtplan;
 using dtplan::cli::solve_request;
@@ -197,4 +199,5 @@ const bool registered = dtplan::cli::register_command(
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});
 
+}  // namespace cmd_solve
 }  // namespace

@@ -66,7 +66,7 @@ task_simulation_result run_simulation(const Task& task, const task_config& c, co
 template <class Task>
 deterministic_policy read_task_policy(const std::string& path, const Task& task) {
   std::ifstream in(path);
-  if (!in) throw error({.message = "cannot open the policy file", .where = {path}});
+  if (!in) throw error({.message = "cannot open the policy file", .where = source_location{path}});
   std::unordered_map<std::string, std::size_t> states, actions;
   for (state_index s = 0; s < task.num_states(); ++s) states.emplace(task.state_name(s), s);
   for (action_index a = 0; a < task.num_actions(); ++a) actions.emplace(task.action_name(a), a);
@@ -110,7 +110,7 @@ deterministic_policy read_task_policy(const std::string& path, const Task& task)
   for (std::size_t s = 0; s < seen.size(); ++s)
     if (!seen[s])
       throw error({.message = "the policy has no action for state " + task.state_name(static_cast<state_index>(s)),
-                   .where = {path}, .expected = "a row for each of the " + std::to_string(seen.size()) + " states"});
+                   .where = source_location{path}, .expected = "a row for each of the " + std::to_string(seen.size()) + " states"});
   return deterministic_policy(std::move(policy));
 }
 

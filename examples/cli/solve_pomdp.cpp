@@ -35,6 +35,8 @@
 #include <variant>
 
 namespace {
+// Its own namespace: the tool compiles its commands together in unity groups (examples/CMakeLists.txt).
+namespace pomdp_solvers {
 
 using namespace dtplan;
 using dtplan::cli::solve_request;
@@ -160,4 +162,5 @@ int solve_pomdp(const solve_request& req) {
 
 [[maybe_unused]] const bool hooked = (dtplan::cli::pomdp_solve_hook() = solve_pomdp, true);
 
+}  // namespace pomdp_solvers
 }  // namespace
