@@ -7,7 +7,10 @@
 // - bm_constrained_catch/<sigma>: max reward s.t. P(F unsafe) <= 0.01 on the catch task's MDP
 //   (10,584 states, 16 actions), materialisation outside the timing; /global:0 is the default
 //   topological method (SCCs once, one exact pass per relaxed solve and evaluation), /global:1 the
-//   baseline (Gauss–Seidel over all states, a sparse LU of I − P per evaluation), both in this run.
+//   baseline (constrained_global_baseline.hpp: Gauss–Seidel over all states, a sparse LU of I − P per
+//   evaluation), both in this run.
+#include "constrained_global_baseline.hpp"
+
 #include <dtplan/model/materialise.hpp>
 #include <dtplan/model/sparse_dtmc.hpp>
 #include <dtplan/problems/paper_task.hpp>
@@ -107,13 +110,14 @@ void bm_paths_catch(benchmark::State& state) {
 }
 BENCHMARK(bm_paths_catch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
-// Arg 1: 0 = constrained_method::topological (the default), 1 = constrained_method::global (baseline).
+// Arg 1: 0 = solve_constrained (the library's method), 1 = baseline::solve_constrained_global.
 void bm_constrained_catch(benchmark::State& state) {
   const catch_case& c = catch_model(static_cast<real>(state.range(0)));
-  const auto method = state.range(1) == 0 ? constrained_method::topological : constrained_method::global;
+  const bool global = state.range(1) != 0;
   constrained_result r;
   for (auto _ : state) {
-    r = solve_constrained(c.mdp, c.unsafe, {.epsilon = 0.01, .method = method});
+    r = global ? baseline::solve_constrained_global(c.mdp, c.unsafe, {.epsilon = 0.01})
+               : solve_constrained(c.mdp, c.unsafe, {.epsilon = 0.01});
     benchmark::DoNotOptimize(r);  // the whole result: GCC 12 garbles a double member under DoNotOptimize's "+m,r"
   }
   state.counters["states"] = static_cast<double>(c.mdp.num_states());

@@ -5,6 +5,8 @@
 #include <dtplan/verify/constrained.hpp>
 #include <dtplan/verify/induced_dtmc.hpp>
 
+#include "../../benchmarks/constrained_global_baseline.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -208,18 +210,22 @@ TEST_CASE("constrained synthesis: bad input") {
 }
 
 TEST_CASE("constrained synthesis: the topological and the global methods give the hand-solved optima") {
-  for (auto method : {constrained_method::topological, constrained_method::global}) {
-    CAPTURE(static_cast<int>(method));
-    const auto r = solve_constrained(retry_model(), unsafe_of(3, {2}), {.epsilon = 0.1, .method = method});
+  for (bool global : {false, true}) {
+    CAPTURE(global);
+    // The global method is the benchmarks' baseline: the same search on one block of all states.
+    auto solve = [global](const sparse_mdp& m, const state_set& unsafe, const constrained_options& o) {
+      return global ? baseline::solve_constrained_global(m, unsafe, o) : solve_constrained(m, unsafe, o);
+    };
+    const auto r = solve(retry_model(), unsafe_of(3, {2}), {.epsilon = 0.1});
     CHECK(r.reward == doctest::Approx(2.25).epsilon(1e-9));
     CHECK(r.checked_risk == doctest::Approx(0.1).epsilon(1e-9));
-    const auto t = solve_constrained(two_stage(), unsafe_of(5, {4}), {.epsilon = 0.05, .method = method});
+    const auto t = solve(two_stage(), unsafe_of(5, {4}), {.epsilon = 0.05});
     CHECK(t.reward == doctest::Approx(5.5).epsilon(1e-9));
     CHECK(t.checked_risk == doctest::Approx(0.05).epsilon(1e-9));
     // A two-state cycle (one cyclic component) with a discount: reward 1/(1 − 0.9²).
     sparse_mdp_builder b(2, 1);
     b.add_transition(0, 0, 1, 1.0).add_transition(1, 0, 0, 1.0).set_reward(0, 0, 1.0);
-    const auto d = solve_constrained(std::move(b).build(), state_set(2), {.epsilon = 0.1, .discount = 0.9, .method = method});
+    const auto d = solve(std::move(b).build(), state_set(2), {.epsilon = 0.1, .discount = 0.9});
     CHECK(d.reward == doctest::Approx(1.0 / (1 - 0.81)).epsilon(1e-6));
   }
 }
