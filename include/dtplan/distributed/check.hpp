@@ -33,7 +33,7 @@
 #include <dtplan/distributed/precompute.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/verify/check_result.hpp>
-#include <dtplan/verify/detail/intervals.hpp>
+#include <dtplan/verify/detail/checker_common.hpp>
 #include <dtplan/verify/pctl.hpp>
 
 #include <algorithm>
@@ -65,16 +65,8 @@ struct check_block_result {
 
 namespace detail {
 
-using dtplan::detail::add_initial_state;
-using dtplan::detail::decide;
-using dtplan::detail::decision;
-using dtplan::detail::finish_result;
-using dtplan::detail::half_width;
-using dtplan::detail::indicator;
-using dtplan::detail::interval_values;
-using dtplan::detail::midpoints;
-using dtplan::detail::refine;
-using dtplan::detail::straddles;
+namespace common = dtplan::detail;  // what the single-process checker shares (verify/detail/checker_common.hpp)
+using common::interval_values;
 
 /// Throws `unsupported_property` unless `property` is of the supported shape. Local: the same on every rank.
 inline void require_supported(const pctl::property& property) {
@@ -114,19 +106,20 @@ class block_checker {
     r.num_states = d_.global_states();
     r.is_query = property.is_query();
     // A query is answered at the precision asked; a bound is refined while it straddles on any rank.
-    interval_values v = r.is_query ? quantity(f)
-                                   : refine([&] { return quantity(f); },
-                                            [&](const interval_values& x) { return comm_.any(straddles(x, f)); },
-                                            precision_, options_.min_precision);
+    interval_values v =
+        r.is_query ? quantity(f)
+                   : common::refine([&] { return quantity(f); },
+                                    [&](const interval_values& x) { return comm_.any(common::straddles(x, f)); },
+                                    precision_, options_.min_precision);
     state_set unknown(n_);
     if (!r.is_query) {
-      decision d = decide(v, f);
+      common::decision d = common::decide(v, f);
       r.satisfied = std::move(d.yes);
       unknown = std::move(d.unknown);
       r.undecided_states = comm_.sum(std::uint64_t{d.undecided});
-      v = indicator(r.satisfied);
+      v = common::indicator(r.satisfied);
     }
-    r.values = midpoints(v);
+    r.values = common::midpoints(v);
     // The initial distribution's entries, each from its owner (one non-zero term: an exact sum), then
     // summed in the distribution's order as the single-process checker does.
     const std::uint64_t first = d_.first_state();
@@ -135,7 +128,7 @@ class block_checker {
       const bool mine = s >= first && s < first + n_;
       const std::size_t i = mine ? s - first : 0;
       picked.push_back(mine ? r.values[i] : 0.0);
-      picked.push_back(mine ? half_width(v.lo[i], v.hi[i]) : 0.0);
+      picked.push_back(mine ? common::half_width(v.lo[i], v.hi[i]) : 0.0);
       picked.push_back(mine && !r.is_query && !r.satisfied.contains(i) ? 1.0 : 0.0);
       picked.push_back(mine && !r.is_query && unknown.contains(i) ? 1.0 : 0.0);
     }
@@ -143,10 +136,10 @@ class block_checker {
     r.holds = true;
     std::size_t k = 0;
     for (auto [s, p] : d_.initial) {
-      if (p > 0.0) add_initial_state(r, p, picked[k], picked[k + 1], picked[k + 2] != 0.0, picked[k + 3] != 0.0);
+      if (p > 0.0) common::add_initial_state(r, p, picked[k], picked[k + 1], picked[k + 2] != 0.0, picked[k + 3] != 0.0);
       k += 4;
     }
-    finish_result(r, std::move(v), precision_, status_, iterations_, start);
+    common::finish_result(r, std::move(v), precision_, status_, iterations_, start);
     return r;
   }
 
@@ -203,28 +196,10 @@ class block_checker {
   /// The per-state rewards of the structure `f` names (as check.hpp resolves names and indices), checked
   /// finite and non-negative; a bad state on any rank is reported alike on all.
   std::vector<real> rewards(const pctl::state_formula& f) const {
-    const auto located = [&](std::string message, std::string expected = "", std::string hint = "") {
-      return error({.message = std::move(message), .where = {"property", 1, f.column}, .expected = std::move(expected),
-                    .hint = std::move(hint)});
-    };
     const auto& all = d_.reward_structures;
     if (all.empty())
-      throw located("the chain has no rewards", "", "give a reward structure (--srew / --trew, or verify_options::rewards)");
-    const local_dtmc::rewards* chosen = &all.front();
-    if (!f.name.empty()) {
-      chosen = nullptr;
-      for (const auto& r : all)
-        if (r.name == f.name) chosen = &r;
-      if (!chosen) {
-        std::string known;
-        for (const auto& r : all) known += (known.empty() ? "\"" : ", \"") + r.name + "\"";
-        throw located("unknown reward structure \"" + f.name + "\"", "one of " + known);
-      }
-    } else if (f.reward_index) {
-      if (*f.reward_index > all.size() || *f.reward_index == 0)
-        throw located("reward structure index out of range", "an index from 1 to " + std::to_string(all.size()));
-      chosen = &all[*f.reward_index - 1];
-    }
+      throw common::located(f, "the chain has no rewards", "", "give a reward structure (--srew / --trew, or verify_options::rewards)");
+    const local_dtmc::rewards* chosen = &common::chosen_reward_structure(std::span<const local_dtmc::rewards>(all), f);
     std::uint64_t bad = std::numeric_limits<std::uint64_t>::max(), negative = bad;
     for (std::size_t s = 0; s < n_; ++s) {
       if (!std::isfinite(chosen->per_state[s])) bad = std::min<std::uint64_t>(bad, d_.first_state() + s);
@@ -233,9 +208,9 @@ class block_checker {
     std::array<std::uint64_t, 2> first_bad{bad, negative};
     comm_.allreduce(std::span<std::uint64_t>(first_bad), MPI_MIN);
     if (first_bad[0] != std::numeric_limits<std::uint64_t>::max())
-      throw located("the reward of state " + std::to_string(first_bad[0]) + " is not finite");
+      throw common::located(f, "the reward of state " + std::to_string(first_bad[0]) + " is not finite");
     if (first_bad[1] != std::numeric_limits<std::uint64_t>::max())
-      throw located("negative reward in state " + std::to_string(first_bad[1]), "non-negative rewards",
+      throw common::located(f, "negative reward in state " + std::to_string(first_bad[1]), "non-negative rewards",
                     "expected rewards to reach a target are checked for non-negative rewards only");
     return chosen->per_state;
   }
@@ -325,10 +300,7 @@ class block_checker {
     const state_set all(n_, true);
     const state_set no = prob0(comm_, d_, reverse_, all, psi);
     const state_set sure = prob1(comm_, d_, reverse_, all, psi, no);
-    interval_values v;
-    v.lo.assign(n_, std::numeric_limits<real>::infinity());
-    sure.for_each([&](std::size_t s) { v.lo[s] = 0.0; });
-    v.hi = v.lo;
+    interval_values v = common::unreached_reward(sure);
     state_set maybe = sure;
     maybe.subtract(psi);
     const std::vector<state_index> members = maybe.members();

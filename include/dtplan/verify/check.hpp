@@ -34,7 +34,7 @@
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/verify/check_result.hpp>
-#include <dtplan/verify/detail/intervals.hpp>
+#include <dtplan/verify/detail/checker_common.hpp>
 #include <dtplan/verify/dtmc_graph.hpp>
 #include <dtplan/verify/engine/bounded_steps.hpp>
 #include <dtplan/verify/engine/fixpoint_system.hpp>
@@ -43,9 +43,6 @@
 #include <dtplan/verify/pctl.hpp>
 #include <dtplan/verify/pctl_parser.hpp>
 #include <dtplan/verify/precompute.hpp>
-
-#include <boost/graph/filtered_graph.hpp>
-#include <boost/graph/strong_components.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -109,11 +106,6 @@ class checker {
     else return view_;
   }
   static std::string number_text(real x) { return pctl::detail::number_text(x); }
-  static error located(const pctl::state_formula& f, std::string message, std::string expected = "",
-                       std::string hint = "") {
-    return error({.message = std::move(message), .where = {"property", 1, f.column}, .expected = std::move(expected),
-                  .hint = std::move(hint)});
-  }
 
   const reverse_dtmc& reverse() {
     if (!reverse_) reverse_ = make_reverse_dtmc(graph());
@@ -273,9 +265,7 @@ class checker {
       return steps(whole_chain(std::move(b), &rows), std::move(x), {.steps = k, .clamp_to_one = true});
     }
     const state_set no = prob0(reverse(), phi, psi);
-    interval_values v;
-    v.lo.assign(n_, 0.0);
-    psi.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
+    interval_values v = indicator(psi);
     state_set maybe = no.complement();
     maybe.subtract(psi);
     const std::vector<state_index> order = maybe.members();
@@ -283,9 +273,8 @@ class checker {
       const engine::fixpoint_system m = make_fixpoint_system(order, {0, order.size()}, &psi);
       std::vector<real> x(order.size(), 0.0);
       iterations_ += engine::repeated_multiply(m, x, {.steps = k, .stop_at_fixed_point = true});
-      for (std::size_t i = 0; i < order.size(); ++i) v.lo[order[i]] = std::min(x[i], real{1});
+      for (std::size_t i = 0; i < order.size(); ++i) v.lo[order[i]] = v.hi[order[i]] = std::min(x[i], real{1});
     }
-    v.hi = v.lo;
     return v;
   }
 
@@ -293,10 +282,7 @@ class checker {
     const reverse_dtmc& rev = reverse();
     const state_set no = prob0(rev, phi, psi);
     const state_set yes = prob1(rev, phi, psi, no);
-    interval_values v;
-    v.lo.assign(n_, 0.0);
-    yes.for_each([&](std::size_t s) { v.lo[s] = 1.0; });
-    v.hi = v.lo;
+    interval_values v = indicator(yes);
     state_set maybe = no.complement();
     maybe.subtract(yes);
     if (maybe.none()) return v;
@@ -378,7 +364,7 @@ class checker {
     // LU ignores the component order: it is not computed for it.
     auto [order, bounds] = options_.method == solution_method::sparse_lu
                                ? std::pair{maybe.members(), std::vector<std::size_t>{0, maybe.count()}}
-                               : components(maybe);
+                               : topological_components(graph(), maybe);
     const engine::fixpoint_system m = make_fixpoint_system(std::move(order), std::move(bounds), one, constant);
     const engine::interval_solution x = solve(m, kind);
     const bool probabilities = kind == engine::quantity_kind::probability;
@@ -389,29 +375,6 @@ class checker {
     return v;
   }
 
-  /// The maybe states in topological order of their components, sinks first, and the component boundaries.
-  std::pair<std::vector<state_index>, std::vector<std::size_t>> components(const state_set& maybe) {
-    std::vector<std::size_t> component(n_, 0);
-    boost::filtered_graph<graph_type, boost::keep_all, in_state_set> view(graph(), boost::keep_all{},
-                                                                          in_state_set{&maybe});
-    const std::size_t count = boost::strong_components(
-        view, boost::make_iterator_property_map(component.begin(), boost::typed_identity_property_map<state_index>()),
-        boost::vertex_index_map(boost::typed_identity_property_map<state_index>()));
-    // Boost numbers components in the order Tarjan's algorithm closes them: every
-    // edge between two components goes from a higher number to a lower one.
-    std::vector<std::size_t> start(count + 1, 0);
-    maybe.for_each([&](std::size_t s) { ++start[component[s] + 1]; });
-    for (std::size_t c = 0; c < count; ++c) start[c + 1] += start[c];
-    std::vector<state_index> order(start[count]);
-    std::vector<std::size_t> cursor(start.begin(), start.end() - 1);
-    maybe.for_each([&](std::size_t s) { order[cursor[component[s]]++] = static_cast<state_index>(s); });
-    // Components that hold no maybe state (filtered out) are empty ranges; drop them.
-    std::vector<std::size_t> bounds{0};
-    for (std::size_t c = 0; c < count; ++c)
-      if (start[c + 1] > start[c]) bounds.push_back(start[c + 1]);
-    return {std::move(order), std::move(bounds)};
-  }
-
   // ---- rewards ----
   struct resolved_rewards {
     std::span<const real> state;
@@ -419,24 +382,8 @@ class checker {
   };
   resolved_rewards find_rewards(const pctl::state_formula& f) {
     if (!options_.rewards.empty()) {
-      const reward_structure* chosen = nullptr;
-      if (!f.name.empty()) {
-        for (const auto& r : options_.rewards)
-          if (r.name == f.name) chosen = &r;
-        if (!chosen) {
-          std::string known;
-          for (const auto& r : options_.rewards) known += (known.empty() ? "\"" : ", \"") + r.name + "\"";
-          throw located(f, "unknown reward structure \"" + f.name + "\"", "one of " + known);
-        }
-      } else if (f.reward_index) {
-        if (*f.reward_index > options_.rewards.size())
-          throw located(f, "reward structure index out of range",
-                        "an index from 1 to " + std::to_string(options_.rewards.size()));
-        chosen = &options_.rewards[*f.reward_index - 1];
-      } else {
-        chosen = &options_.rewards.front();
-      }
-      return {chosen->state_rewards, chosen->transition_rewards};
+      const reward_structure& chosen = chosen_reward_structure(options_.rewards, f);
+      return {chosen.state_rewards, chosen.transition_rewards};
     }
     resolved_rewards r{dtmc_.state_rewards(), {}};
     if constexpr (requires { dtmc_.transition_rewards(); }) r.transition = dtmc_.transition_rewards();
@@ -497,10 +444,7 @@ class checker {
     const reverse_dtmc& rev = reverse();
     const state_set no = prob0(rev, all, psi);
     const state_set sure = prob1(rev, all, psi, no);
-    interval_values v;
-    v.lo.assign(n_, std::numeric_limits<real>::infinity());
-    sure.for_each([&](std::size_t s) { v.lo[s] = 0.0; });
-    v.hi = v.lo;
+    interval_values v = unreached_reward(sure);
     state_set maybe = sure;
     maybe.subtract(psi);
     if (maybe.none()) return v;

@@ -178,6 +178,15 @@ class parser {
   }
 
   static formula_ptr make(state_formula f) { return std::make_shared<const state_formula>(std::move(f)); }
+  /// A node `left op right`, at the left operand's column.
+  static formula_ptr binary(state_formula::kind op, formula_ptr left, formula_ptr right) {
+    state_formula f;
+    f.op = op;
+    f.column = left->column;
+    f.left = std::move(left);
+    f.right = std::move(right);
+    return make(std::move(f));
+  }
 
   // ---- grammar ----
   formula_ptr state(int) {
@@ -187,42 +196,24 @@ class parser {
     if (is_symbol("=>") || is_symbol("<=>")) {
       const bool implication = peek().text == "=>";
       next();
-      state_formula f;
-      f.op = implication ? state_formula::kind::implication : state_formula::kind::equivalence;
-      f.column = left->column;
-      f.left = std::move(left);
-      f.right = state(0);
-      left = make(std::move(f));
+      left = binary(implication ? state_formula::kind::implication : state_formula::kind::equivalence, std::move(left),
+                    state(0));
     }
     --depth_;
     return left;
   }
-  formula_ptr disjunction() {
-    formula_ptr left = conjunction();
-    while (is_symbol("|")) {
+  /// One level of left-associative connectives: operand (symbol operand)*.
+  formula_ptr left_associative(const char* symbol, state_formula::kind op, formula_ptr (parser::*operand)()) {
+    formula_ptr left = (this->*operand)();
+    while (is_symbol(symbol)) {
       next();
-      state_formula f;
-      f.op = state_formula::kind::disjunction;
-      f.column = left->column;
-      f.left = std::move(left);
-      f.right = conjunction();
-      left = make(std::move(f));
+      formula_ptr right = (this->*operand)();
+      left = binary(op, std::move(left), std::move(right));
     }
     return left;
   }
-  formula_ptr conjunction() {
-    formula_ptr left = unary();
-    while (is_symbol("&")) {
-      next();
-      state_formula f;
-      f.op = state_formula::kind::conjunction;
-      f.column = left->column;
-      f.left = std::move(left);
-      f.right = unary();
-      left = make(std::move(f));
-    }
-    return left;
-  }
+  formula_ptr disjunction() { return left_associative("|", state_formula::kind::disjunction, &parser::conjunction); }
+  formula_ptr conjunction() { return left_associative("&", state_formula::kind::conjunction, &parser::unary); }
   formula_ptr unary() {
     const token& t = peek();
     state_formula f;

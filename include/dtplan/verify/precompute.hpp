@@ -8,6 +8,8 @@
 /// - prob0: the complement of the states that reach ψ through φ-states;
 /// - prob1: the complement of the states that reach a prob0 state through φ∧¬ψ states.
 /// Complexity: O(|S| + |transitions|) each, plus one transposition (`reverse_dtmc`).
+/// `topological_components` orders the states the numerical part solves (Tarjan's algorithm, as Boost's
+/// `strong_components`), for the engines that solve component by component.
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/verify/dtmc_graph.hpp>
@@ -15,6 +17,7 @@
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/filtered_graph.hpp>
+#include <boost/graph/strong_components.hpp>
 #include <boost/graph/two_bit_color_map.hpp>
 #include <boost/pending/queue.hpp>
 
@@ -77,6 +80,32 @@ inline state_set backward_reach(const reverse_dtmc& reverse, const state_set& so
   state_set between = phi;
   between.subtract(psi);
   return detail::backward_reach(reverse, no, between).complement();
+}
+
+/// The states of `subset` grouped by strongly connected component (of the chain restricted to `subset`),
+/// in topological order, sinks first: every transition between two groups goes to an earlier one.
+/// Returns the states and the group boundaries (group c is [bounds[c], bounds[c + 1])).
+template <segmented_graph G>
+[[nodiscard]] std::pair<std::vector<state_index>, std::vector<std::size_t>> topological_components(const G& g,
+                                                                                               const state_set& subset) {
+  std::vector<std::size_t> component(g.num_states(), 0);
+  boost::filtered_graph<G, boost::keep_all, detail::in_state_set> view(g, boost::keep_all{}, detail::in_state_set{&subset});
+  const std::size_t count = boost::strong_components(
+      view, boost::make_iterator_property_map(component.begin(), boost::typed_identity_property_map<state_index>()),
+      boost::vertex_index_map(boost::typed_identity_property_map<state_index>()));
+  // Boost numbers components in the order Tarjan's algorithm closes them: every
+  // edge between two components goes from a higher number to a lower one.
+  std::vector<std::size_t> start(count + 1, 0);
+  subset.for_each([&](std::size_t s) { ++start[component[s] + 1]; });
+  for (std::size_t c = 0; c < count; ++c) start[c + 1] += start[c];
+  std::vector<state_index> order(start[count]);
+  std::vector<std::size_t> cursor(start.begin(), start.end() - 1);
+  subset.for_each([&](std::size_t s) { order[cursor[component[s]]++] = static_cast<state_index>(s); });
+  // Components that hold no state of the subset (filtered out) are empty ranges; drop them.
+  std::vector<std::size_t> bounds{0};
+  for (std::size_t c = 0; c < count; ++c)
+    if (start[c + 1] > start[c]) bounds.push_back(start[c + 1]);
+  return {std::move(order), std::move(bounds)};
 }
 
 }  // namespace dtplan

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// Interval bookkeeping shared by the single-process checker (check.hpp) and the distributed one
-/// (distributed/check.hpp), so that both decide a bound, refine the precision and report a result alike.
+/// What the single-process checker (check.hpp) and the distributed one (distributed/check.hpp) share, so
+/// that both decide a bound, refine the precision, name a reward structure and report a result alike.
+#include <dtplan/core/error.hpp>
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/verify/check_result.hpp>
@@ -11,10 +12,41 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace dtplan::detail {
+
+/// An error at the column of `f` in the property text.
+[[nodiscard]] inline error located(const pctl::state_formula& f, std::string message, std::string expected = "",
+                                   std::string hint = "") {
+  return error({.message = std::move(message), .where = {"property", 1, f.column}, .expected = std::move(expected),
+                .hint = std::move(hint)});
+}
+
+/// The reward structure `R{"name"}` / `R{i}` (1-based) / `R` (the first) names among `all` (non-empty,
+/// each with a `name`).
+template <class Structure>
+[[nodiscard]] const Structure& chosen_reward_structure(std::span<const Structure> all, const pctl::state_formula& f) {
+  if (!f.name.empty()) {
+    const Structure* named = nullptr;  // the last of a repeated name, as PRISM's later definition overrides
+    for (const Structure& r : all)
+      if (r.name == f.name) named = &r;
+    if (named) return *named;
+    std::string known;
+    for (const Structure& r : all) known += (known.empty() ? "\"" : ", \"") + r.name + "\"";
+    throw located(f, "unknown reward structure \"" + f.name + "\"", "one of " + known);
+  }
+  if (f.reward_index) {
+    if (*f.reward_index > all.size() || *f.reward_index == 0)
+      throw located(f, "reward structure index out of range", "an index from 1 to " + std::to_string(all.size()));
+    return all[*f.reward_index - 1];
+  }
+  return all.front();
+}
 
 /// Sound bounds on a quantity, per state.
 struct interval_values {
@@ -33,6 +65,16 @@ struct interval_values {
   interval_values v;
   v.lo.resize(yes.size());
   for (std::size_t s = 0; s < yes.size(); ++s) v.lo[s] = yes.contains(s) ? 1.0 : 0.0;
+  v.hi = v.lo;
+  return v;
+}
+
+/// Expected rewards before the maybe states are solved: 0 where ψ is reached surely (`sure`), infinite
+/// elsewhere (PRISM's semantics of R[F ψ] where P(F ψ) < 1).
+[[nodiscard]] inline interval_values unreached_reward(const state_set& sure) {
+  interval_values v;
+  v.lo.assign(sure.size(), std::numeric_limits<real>::infinity());
+  sure.for_each([&](std::size_t s) { v.lo[s] = 0.0; });
   v.hi = v.lo;
   return v;
 }
