@@ -13,6 +13,15 @@
 
 namespace dtplan {
 
+/// How far ahead (in non-zeros) a CSR sweep asks the cache for value-vector entries: the columns are known
+/// long before the gathers need them, and once the value vector outgrows the cache the gathers, not the
+/// streaming, set the pace. Two requests per row (its first and fifth entry that far ahead) cut a sweep of
+/// the 10⁶-state random model by 10–15 % (CPU time) and cost nothing at 10⁵ states; one per entry cost more
+/// in instructions than it saved (benchmarks/mdp.cpp, bm_sweep and bm_sweep_compact).
+namespace detail {
+inline constexpr std::size_t gather_prefetch_distance = 64;
+}  // namespace detail
+
 /// The best action of a backup and its value.
 struct backup_result {
   real value;
@@ -36,6 +45,7 @@ class bellman_operator {
       columns_ = std::span<const state_index>(m.columns()).data();
       probabilities_ = std::span<const real>(m.probabilities()).data();
       rewards_ = std::span<const real>(m.rewards()).data();
+      nnz_ = std::span<const state_index>(m.columns()).size();
     }
   }
 
@@ -50,8 +60,13 @@ class bellman_operator {
   [[nodiscard]] real expectation(state_index s, action_index a, const real* v) const {
     if constexpr (TabularMdp<M>) {
       const std::size_t row = std::size_t{s} * num_actions_ + a;
-      const nnz_index first = offsets_[row];
-      return sum4(offsets_[row + 1] - first, [&](std::size_t k) { return probabilities_[first + k] * v[columns_[first + k]]; });
+      const nnz_index first = offsets_[row], last = offsets_[row + 1];
+      // As compact_value_iteration.hpp's sweep: the gathers of later rows asked for early.
+      if (last + detail::gather_prefetch_distance + 4 < nnz_) {
+        __builtin_prefetch(v + columns_[first + detail::gather_prefetch_distance]);
+        __builtin_prefetch(v + columns_[first + detail::gather_prefetch_distance + 4]);
+      }
+      return sum4(last - first, [&](std::size_t k) { return probabilities_[first + k] * v[columns_[first + k]]; });
     } else {
       const auto d = m_.transition(s, a);
       return sum4(d.size(), [&](std::size_t k) { return d.probability(k) * v[d.index(k)]; });
@@ -159,6 +174,7 @@ class bellman_operator {
   const state_index* columns_ = nullptr;
   const real* probabilities_ = nullptr;
   const real* rewards_ = nullptr;
+  std::size_t nnz_ = 0;
 };
 
 /// The policy greedy with respect to `values` (lowest action index on ties). O(nnz).

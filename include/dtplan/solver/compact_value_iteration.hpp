@@ -50,13 +50,6 @@ struct compact_sweep_stats {
   real v_max = -std::numeric_limits<real>::infinity();
 };
 
-/// How far ahead (in non-zeros) a sweep asks the cache for value-vector entries: the columns are known long
-/// before the gathers need them, and once the value vector outgrows the cache the gathers, not the
-/// streaming, set the pace. Two requests per row (its first and fifth entry that far ahead) cut a
-/// sweep of the 10⁶-state random model by 10–15 % (CPU time) and cost nothing at 10⁵ states; one per entry cost more
-/// in instructions than it saved (benchmarks/mdp.cpp, bm_sweep_compact).
-inline constexpr std::size_t gather_prefetch_distance = 64;
-
 /// One Jacobi sweep over the copy: next = L̃(current) with the deficit term at `centre`. No allocation.
 template <class P, class O>
 compact_sweep_stats compact_jacobi_sweep(const compact_mdp<P, O>& m, real gamma, real centre, const real* current,
@@ -81,7 +74,7 @@ compact_sweep_stats compact_jacobi_sweep(const compact_mdp<P, O>& m, real gamma,
     for (std::size_t a = 0; a < na; ++a) {
       const std::size_t row = std::size_t{s} * na + a;
       const std::size_t first = offsets[row], last = offsets[row + 1];
-      if (last + gather_prefetch_distance + 4 < nnz) {
+      if (last + gather_prefetch_distance + 4 < nnz) {  // as bellman.hpp's CSR backups
         __builtin_prefetch(current + columns[first + gather_prefetch_distance]);
         __builtin_prefetch(current + columns[first + gather_prefetch_distance + 4]);
       }
