@@ -49,6 +49,11 @@
 /// Complexity: construction O(|cells|·K) (per cell–sample flags and distances are computed
 /// once) plus one controller call per cell and move (its outcomes are tabulated); `transition`
 /// and `reward` O(outcomes · noise offsets) without allocation and without calling the controller.
+///
+/// Longer than the other headers (~560 lines) because it is the one class template that composes the
+/// task: its parts live in the components' own headers (`controller/`, `trajectory/`, `reward/`,
+/// `model/human_model.hpp`, `model/task_layout.hpp`, `model/task_state.hpp`), and what remains here is
+/// the numbering and the one-step dynamics above, which read best in one place.
 #include <dtplan/concepts/controller.hpp>
 #include <dtplan/concepts/discretiser.hpp>
 #include <dtplan/concepts/reward.hpp>
