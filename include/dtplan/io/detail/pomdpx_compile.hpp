@@ -107,8 +107,7 @@ class pomdpx_compiler {
       fail("<Discount>", "invalid discount", "a value in (0, 1]", format_real(m_.discount));
     declare_variables(d);
     compile_initial(d.initial);
-    compile_cpts(d.transitions, {.where = "<StateTransitionFunction> <CondProb>",
-                                 .section = "<StateTransitionFunction>",
+    compile_cpts(d.transitions, {.section = "<StateTransitionFunction>",
                                  .variable = role::curr,
                                  .not_variable = "not a current-state variable",
                                  .expected_variable = "a transition <CondProb> of a vnameCurr variable",
@@ -121,8 +120,7 @@ class pomdpx_compiler {
                                  .into = m_.transitions});
     std::vector<std::string> observation_names;
     for (const auto& v : m_.observations) observation_names.push_back(v.name);
-    compile_cpts(d.observation_tables, {.where = "<ObsFunction> <CondProb>",
-                                        .section = "<ObsFunction>",
+    compile_cpts(d.observation_tables, {.section = "<ObsFunction>",
                                         .variable = role::observation,
                                         .not_variable = "not an observation variable",
                                         .expected_variable = "an <ObsFunction> <CondProb> of an <ObsVar>",
@@ -386,8 +384,7 @@ class pomdpx_compiler {
   /// What separates the transition tables from the observation tables: what they condition, on what,
   /// and how their errors say so.
   struct cpt_section {
-    const char* where;                   ///< of a table
-    const char* section;                 ///< of a missing table
+    const char* section;                 ///< the element that holds the tables
     role variable;                       ///< of the conditioned variable
     const char* not_variable;
     const char* expected_variable;
@@ -405,7 +402,7 @@ class pomdpx_compiler {
     c.into.resize(c.names.size());
     std::vector<bool> seen(c.names.size(), false);
     for (const auto& t : tables) {
-      table tbl = compile_table(t, c.where, true);
+      table tbl = compile_table(t, std::string(c.section) + " <CondProb>", true);
       if (var_.kind != c.variable) fail(tbl.where, c.not_variable, c.expected_variable);
       for (std::size_t i = 0; i + 1 < tbl.dims.size(); ++i)
         if (tbl.dims[i].kind != role::action && tbl.dims[i].kind != c.parent)
