@@ -63,13 +63,11 @@ class configured_trajectory {
   variant_type t_{line_trajectory{}};
 };
 
-/// The composition a configuration file describes, for a norm and a controller.
+/// The composition a configuration file describes, for a norm and a controller: the paper's, with the
+/// trajectory, the controller and the reward's norm the file chooses.
 template <class Norm, class Controller>
-struct configured_task {
-  using workspace = uniform_grid<3>;
+struct configured_task : paper_task {
   using trajectory = configured_trajectory;
-  using noise = gaussian_neighbours;
-  using human = forearm_cylinder;
   using controller = Controller;
   using reward = weighted_sum<distance_cost<Norm>, unsafe_penalty, goal_bonus>;
 };
