@@ -27,3 +27,7 @@ if(DTPLAN_WITH_MPI)
   add_executable(mpi_scaling ${CMAKE_CURRENT_SOURCE_DIR}/distributed/mpi_scaling.cpp)
   target_link_libraries(mpi_scaling PRIVATE dtplan::distributed)
 endif()
+
+# Writes the random MDPs of benchmarks/mdp.cpp as AI-Toolbox's text, for benchmarks/sweep_vs_aitoolbox.sh.
+add_executable(write_random_mdp ${CMAKE_CURRENT_SOURCE_DIR}/tools/write_random_mdp.cpp)
+target_link_libraries(write_random_mdp PRIVATE dtplan::dtplan)
