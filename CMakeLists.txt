@@ -14,6 +14,7 @@ option(DTPLAN_BUILD_BENCHMARKS "Build the dtplan Google Benchmark suites" OFF)
 option(DTPLAN_BUILD_PYTHON "Build the Python package (python/: pybind11, numpy)" OFF)
 option(DTPLAN_INSTALL "Generate the install target" ${_dtplan_top})
 option(DTPLAN_CLI_UNITY_BUILD "Compile the dtplan tool's commands in two unity groups (examples/CMakeLists.txt), not one translation unit each" ON)
+option(DTPLAN_WITH_OPENMP "Split the Jacobi sweeps of large models across threads with OpenMP where the compiler has it (the result does not depend on the number of threads)" ON)
 option(DTPLAN_WITH_MPI "Build the MPI back end (include/dtplan/distributed/, Open MPI), its tests and the tool's mpirun paths" OFF)
 
 include(GNUInstallDirs)
@@ -31,6 +32,18 @@ target_include_directories(dtplan INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dtplan INTERFACE Eigen3::Eigen Boost::headers ccd nlohmann_json::nlohmann_json)
+
+# Jacobi sweeps over 50,000 states or more (solver/value_iteration.hpp, solver/compact_value_iteration.hpp)
+# split the states across threads: each state reads only the previous values, so any thread count gives
+# the same bits. A compiler without OpenMP (e.g. clang without libomp) builds them serial.
+set(DTPLAN_USES_OPENMP OFF)
+if(DTPLAN_WITH_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(dtplan INTERFACE OpenMP::OpenMP_CXX)
+    set(DTPLAN_USES_OPENMP ON)
+  endif()
+endif()
 
 # The MPI room (include/dtplan/distributed/, the only headers that include <mpi.h>): header-only over the
 # plain MPI C API; a program that uses it links dtplan::distributed, which brings MPI.
