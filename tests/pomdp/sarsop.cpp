@@ -5,11 +5,14 @@
 #include "problems.hpp"
 
 #include <dtplan/model/unroll_horizon.hpp>
+#include <dtplan/solver/detail/chunked_vector.hpp>
 #include <dtplan/solver/sarsop.hpp>
 
 #include <doctest/doctest.h>
 
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace dtplan;
@@ -144,4 +147,26 @@ TEST_CASE("SARSOP with delta-dominance pruning keeps sound bounds and reaches th
   const auto plain = solve(sarsop{.precision = 1e-3, .stop = iteration_limit{40}, .prune_growth = 1.1}, m);
   const auto wide = solve(sarsop{.precision = 1e-3, .stop = iteration_limit{40}, .prune_growth = 1.1, .delta = 2.0}, m);
   CHECK(wide.policy.size() >= plain.policy.size());
+}
+
+TEST_CASE("the belief tree's pooled storage: runs stay contiguous across chunks, indices stay valid") {
+  detail::chunked_vector<std::uint32_t> pool(100, 8);  // chunks of 256: a run of up to 100 never straddles two
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  for (std::size_t n = 1; n <= 100; n += 7) {
+    const std::size_t first = pool.append(n);
+    CHECK(first / 256 == (first + n - 1) / 256);
+    for (std::size_t k = 0; k < n; ++k) pool[first + k] = static_cast<std::uint32_t>(n * 1000 + k);
+    runs.emplace_back(first, n);
+  }
+  for (auto [first, n] : runs) {
+    const auto r = pool.run(first, n);
+    REQUIRE(r.size() == n);
+    for (std::size_t k = 0; k < n; ++k) CHECK(r[k] == n * 1000 + k);
+  }
+  const std::size_t keep = runs[3].first + runs[3].second;
+  pool.truncate(keep);
+  CHECK(pool.size() == keep);
+  const std::size_t again = pool.append(5);
+  CHECK(again >= keep);
+  CHECK(pool[runs[2].first] == runs[2].second * 1000);
 }

@@ -13,8 +13,10 @@
 #include <dtplan/policy/alpha_vector_policy.hpp>
 #include <dtplan/solver/belief.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <ranges>
 #include <span>
 #include <utility>
 #include <vector>
@@ -33,27 +35,63 @@ template <Distribution B>
   return {arg, best};
 }
 
-/// α_a(s) = R(s, a) + γ Σ_s′ T(s′|s,a) Σ_o O(o|a,s′) Γ[choice[o]](s′) over every state.
-/// `scratch` is resized to |S|. Complexity: O(nnz(T_a) + nnz(O_a)).
+/// y(s′) = Σ_o O(o|a,s′) α_{a,o}(s′), the value after landing in s′, with α_{a,o}(s′) from
+/// `alpha_at(o, s′)`.
+template <Pomdp M, class AlphaAt>
+[[nodiscard]] real observation_mix(const M& m, action_index a, state_index s2, AlphaAt&& alpha_at) {
+  real x = 0.0;
+  for (auto [o, q] : m.observation(a, s2)) x += q * alpha_at(o, s2);
+  return x;
+}
+
+/// α_a(s) = R(s, a) + γ Σ_s′ T(s′|s,a) y(s′), with y(s′) from `y_at(s′)` (`observation_mix`).
+template <Pomdp M, class YAt>
+[[nodiscard]] real backed_up_value(const M& m, action_index a, state_index s, YAt&& y_at) {
+  real x = 0.0;
+  for (auto [s2, t] : m.transition(s, a)) x += t * y_at(s2);
+  return m.reward(s, a) + m.discount() * x;
+}
+
+/// The workspace of `backup_alpha_values`: y(s′) memoised within one call.
+struct alpha_backup_scratch {
+  std::vector<real> y;
+  std::vector<std::uint32_t> stamp;  ///< y[s′] is this call's when stamp[s′] == call
+  std::uint32_t call = 0;
+};
+
+/// α_a(s) for the states s of `rows` (in order) into `out`, with α_{a,o}(s′) from `alpha_at(o, s′)`:
+/// for a solver whose vectors hold values on a slice of the states (mixed observability), or any
+/// subset. y(s′) is computed once per successor state reached, so the cost is the rows' transitions
+/// plus the observations of the states they reach, not O(nnz(O_a)).
+template <Pomdp M, std::ranges::input_range Rows, class AlphaAt>
+void backup_alpha_values(const M& m, action_index a, const Rows& rows, AlphaAt&& alpha_at, alpha_backup_scratch& w,
+                         std::vector<real>& out) {
+  if (w.y.size() != m.num_states()) w.y.assign(m.num_states(), 0.0), w.stamp.assign(m.num_states(), 0), w.call = 0;
+  if (++w.call == 0) std::fill(w.stamp.begin(), w.stamp.end(), 0), w.call = 1;
+  const auto y_at = [&](state_index s2) {
+    if (w.stamp[s2] != w.call) w.y[s2] = observation_mix(m, a, s2, alpha_at), w.stamp[s2] = w.call;
+    return w.y[s2];
+  };
+  out.clear();
+  if constexpr (std::ranges::sized_range<const Rows>) out.reserve(std::ranges::size(rows));
+  for (state_index s : rows) out.push_back(backed_up_value(m, a, s, y_at));
+}
+
+/// α_a(s) = R(s, a) + γ Σ_s′ T(s′|s,a) Σ_o O(o|a,s′) Γ[choice[o]](s′) over every state: the formula
+/// of `backup_alpha_values`, with y(s′) for every state computed in one pass first (every state is
+/// reached, so no memo is needed). `scratch` is resized to |S|. Complexity: O(nnz(T_a) + nnz(O_a)).
 template <Pomdp M>
 [[nodiscard]] alpha_vector backup_alpha_vector(const M& m, action_index a, const std::vector<alpha_vector>& gamma,
                                                std::span<const std::uint32_t> choice, std::vector<real>& scratch) {
   const std::size_t ns = m.num_states();
+  const auto alpha_at = [&](observation_index o, state_index s2) { return gamma[choice[o]].values[s2]; };
   scratch.resize(ns);
-  for (std::size_t s2 = 0; s2 < ns; ++s2) {
-    real x = 0.0;
-    for (auto [o, q] : m.observation(a, static_cast<state_index>(s2))) x += q * gamma[choice[o]].values[s2];
-    scratch[s2] = x;
-  }
+  for (std::size_t s2 = 0; s2 < ns; ++s2) scratch[s2] = observation_mix(m, a, static_cast<state_index>(s2), alpha_at);
   alpha_vector alpha;
   alpha.action = a;
   alpha.values.resize(ns);
-  const real g = m.discount();
-  for (std::size_t s = 0; s < ns; ++s) {
-    real x = 0.0;
-    for (auto [s2, t] : m.transition(static_cast<state_index>(s), a)) x += t * scratch[s2];
-    alpha.values[s] = m.reward(static_cast<state_index>(s), a) + g * x;
-  }
+  for (std::size_t s = 0; s < ns; ++s)
+    alpha.values[s] = backed_up_value(m, a, static_cast<state_index>(s), [&](state_index s2) { return scratch[s2]; });
   return alpha;
 }
 

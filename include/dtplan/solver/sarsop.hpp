@@ -26,6 +26,9 @@
 ///   slice only (worth min R / (1 − γ) off it, so still a lower bound everywhere), as are the
 ///   sawtooth points: a backup costs the slice's rows, not |S|, and Γ's memory falls by the number
 ///   of slices. Beliefs that span slices (b0 may) get vectors over every state.
+/// - Layout: the belief tree (nodes, beliefs, the index) is `sarsop/belief_tree.hpp`, Γ with its
+///   backup and pruning `sarsop/lower_bound_set.hpp`; this file holds the options, the trial and the
+///   upper bound's cache.
 /// - Undiscounted models (γ = 1) with an absorbing goal start from the bounds of
 ///   `undiscounted_pomdp.hpp` (blind policies that absorb, FIB iterated down from the MDP's V*);
 ///   the others are refused with the reason (`require_finite_total_reward`).
@@ -40,9 +43,10 @@
 #include <dtplan/policy/alpha_vector_policy.hpp>
 #include <dtplan/policy/state_slices.hpp>
 #include <dtplan/solver/belief.hpp>
-#include <dtplan/solver/point_based_backup.hpp>
 #include <dtplan/solver/point_based_result.hpp>
 #include <dtplan/solver/pomdp_bounds.hpp>
+#include <dtplan/solver/sarsop/belief_tree.hpp>
+#include <dtplan/solver/sarsop/lower_bound_set.hpp>
 #include <dtplan/solver/sawtooth_bound.hpp>
 #include <dtplan/solver/undiscounted_pomdp.hpp>
 
@@ -51,11 +55,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
-#include <deque>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace dtplan {
@@ -122,25 +125,25 @@ class solver_clock {
   stopwatch wall_;
 };
 
-/// The solver state of one SARSOP run: belief tree, Γ, sawtooth bound.
+/// The solver state of one SARSOP run: the trials over the belief tree, with Γ below and the
+/// sawtooth bound above.
 template <TabularPomdp M>
 class sarsop_engine {
  public:
-  sarsop_engine(const sarsop& opt, const M& m)
-      : opt_(opt), m_(m), updater_(m), gamma_(m.discount()), w_(m.num_states()), alpha_for_obs_(m.num_observations()),
-        qu_(m.num_actions()) {}
+  sarsop_engine(const sarsop& opt, const M& m) : opt_(opt), m_(m), gamma_(m.discount()), qu_(m.num_actions()) {}
 
   point_based_result run() {
     const solver_clock clock(opt_.cpu_time);
     const stop_criteria stop = opt_.stop | time_limit{opt_.timeout_s};
     gamma_ = m_.discount();
+    std::vector<alpha_vector> blind;
     q_bound fib;
     if (gamma_ < 1.0) {
-      alphas_ = blind_lower_bound(m_, opt_.bounds);
+      blind = blind_lower_bound(m_, opt_.bounds);
       fib = fib_upper_bound(m_, opt_.bounds);
     } else {
       const auto goal = require_finite_total_reward(m_, "SARSOP");
-      alphas_ = undiscounted_blind_lower_bound(m_, goal);
+      blind = undiscounted_blind_lower_bound(m_, goal);
       fib = undiscounted_fib_bound(m_, undiscounted_qmdp_bound(m_, goal, opt_.bounds.max_iterations), opt_.bounds);
       if (!fib.sound)
         throw error({.message = "SARSOP: the undiscounted QMDP bound's policy iteration stopped at its cap of " +
@@ -149,10 +152,11 @@ class sarsop_engine {
     }
     auto corners = fib.state_values();
     upper_ = sawtooth_bound(std::move(corners), std::move(fib));
-    setup_slices();
-    for (std::uint32_t k = 0; k < alphas_.size(); ++k) file_alpha(k);
-    root_ = node_for(initial_belief(m_));
-    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
+    slices_ = find_slices();
+    if (slices_) upper_.set_groups(slices_->num_slices() + 1);
+    tree_.emplace(m_, opt_.leaf_belief_budget_mb, slices_.get());
+    lower_.emplace(m_, std::move(blind), slices_, opt_.delta, opt_.prune_growth);
+    root_ = tree_->node_for(initial_belief(m_));
     upper_prune_at_ = 256;
 
     point_based_result out;
@@ -182,7 +186,7 @@ class sarsop_engine {
       }
       trial(u - l, clock);
       ++trials_;
-      if (alphas_.size() >= prune_at_) prune_alphas();
+      lower_->prune_if_grown(*tree_, root_);
       if (upper_.num_points() >= upper_prune_at_) {
         upper_.prune();
         upper_prune_at_ = std::max<std::size_t>(256, 2 * upper_.num_points());
@@ -194,43 +198,15 @@ class sarsop_engine {
     if (opt_.progress) report(out.time_s, out.lower, out.upper);
     out.iterations = trials_;
     out.backups = backups_;
-    out.beliefs = expanded_;
+    out.beliefs = tree_->num_expanded();
     out.upper_points = upper_.num_points();
-    out.policy = sliced() ? alpha_vector_policy(std::move(alphas_), slices_, off_slice_)
-                          : alpha_vector_policy(std::move(alphas_));
-    out.slices = sliced() ? slices_->num_slices() : 1;
+    out.slices = lower_->num_slices();
+    out.policy = lower_->take_policy();
     return out;
   }
 
  private:
-  struct child {
-    observation_index observation;
-    real probability;
-    std::uint32_t node;
-  };
-  struct branch {
-    real reward = 0.0;  ///< R(b, a)
-    std::vector<child> children;
-  };
-  static constexpr std::uint32_t no_parent = ~std::uint32_t{0};
-  struct node {
-    belief b;                     ///< empty while dropped (past `leaf_belief_budget_mb`): see belief_of
-    std::uint32_t parent = no_parent;  ///< the expanded node it was first reached from, by (action, observation)
-    action_index via_action = 0;
-    observation_index via_observation = 0;
-    std::vector<branch> branches;  ///< per action, once expanded
-    real lower = 0.0, upper = 0.0;
-    std::uint32_t slice = no_slice;  ///< the slice holding the belief (no_slice: several, or unsliced)
-    std::uint64_t lower_epoch = ~std::uint64_t{0};
-    std::uint32_t lower_checked = 0;   ///< vectors of the node's slice scanned in this epoch
-    std::uint32_t global_checked = 0;  ///< vectors over every state scanned in this epoch
-    std::uint32_t best_alpha = 0;
-    std::uint32_t best_global = 0;     ///< the best vector over every state (the backup's fallback)
-    real global_lower = 0.0;           ///< its value here
-    std::uint32_t lower_action = ~std::uint32_t{0};  ///< the action of the last lower backup here
-    std::uint64_t upper_epoch = ~std::uint64_t{0};
-    std::size_t upper_checked = 0;  ///< sawtooth points [0 .. upper_checked) folded in this epoch
-  };
+  using tree = sarsop_belief_tree<M>;
 
   void report(double t, real l, real u) {
     progress_report r;
@@ -240,177 +216,58 @@ class sarsop_engine {
     r.lower = l;
     r.upper = u;
     r.residual = u - l;
-    r.size = alphas_.size();
+    r.size = lower_->size();
     r.backups = backups_;
-    r.points = expanded_;
+    r.points = tree_->num_expanded();
     opt_.progress(r);
   }
 
-  static std::uint64_t hash_belief(const belief& b) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (auto [s, p] : b) {
-      h = (h ^ s) * 1099511628211ull;
-      h = (h ^ static_cast<std::uint64_t>(std::llround(p * 1e9))) * 1099511628211ull;
-    }
-    return h;
-  }
-  static bool same_belief(const belief& a, const belief& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t k = 0; k < a.size(); ++k)
-      if (a.index(k) != b.index(k) || std::abs(a.probability(k) - b.probability(k)) > 1e-12) return false;
-    return true;
+  /// The slices to keep vectors and points on: those given, or found, when there is more than one
+  /// and γ < 1 (off a slice a vector is worth min R / (1 − γ), which an undiscounted model does not
+  /// bound); null otherwise.
+  [[nodiscard]] std::shared_ptr<const state_slices> find_slices() const {
+    if (opt_.mixed_observability == sarsop::observability::off || !(gamma_ < 1.0)) return nullptr;
+    std::shared_ptr<const state_slices> found = opt_.slices;
+    if (found) check_slices(m_, *found);
+    else found = std::make_shared<const state_slices>(observation_slices(m_));
+    if (found->num_slices() < 2) return nullptr;
+    return found;
   }
 
-  std::uint32_t node_for(belief b, std::uint32_t parent = no_parent, action_index a = 0, observation_index o = 0) {
-    const auto h = hash_belief(b);
-    auto& bucket = index_[h];
-    for (auto id : bucket)
-      if (same_belief(belief_of(id), b)) return id;
-    const auto id = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back(node{});
-    nodes_.back().b = std::move(b);
-    nodes_.back().parent = parent;
-    nodes_.back().via_action = a;
-    nodes_.back().via_observation = o;
-    if (sliced()) nodes_.back().slice = slices_->slice_of_support(nodes_.back().b);
-    note_materialised(id);
-    bucket.push_back(id);
-    return id;
-  }
+  real lower(std::uint32_t id) { return lower_->value(*tree_, id); }
 
-  /// The node's belief, recomputed from its parent's when it was dropped (parents are expanded
-  /// nodes, whose beliefs are kept).
-  const belief& belief_of(std::uint32_t id) {
-    node& n = nodes_[id];
-    if (!n.b.empty() || n.parent == no_parent) return n.b;
-    auto b = updater_.try_update(nodes_[n.parent].b, n.via_action, n.via_observation);
-    if (!b) throw error("SARSOP: a dropped belief could not be recomputed from its parent (rounding?)");
-    n.b = std::move(*b);
-    note_materialised(id);
-    return n.b;
-  }
-
-  /// Recomputes, with one belief update of the parent, the dropped beliefs among a branch's children.
-  void materialise_branch(std::uint32_t id, std::size_t a) {
-    if (!dropping_) return;
-    const branch& br = nodes_[id].branches[a];
-    bool missing = false;
-    for (const auto& c : br.children) missing = missing || nodes_[c.node].b.empty();
-    if (!missing) return;
-    updater_.successors(nodes_[id].b, static_cast<action_index>(a), successors_);
-    std::size_t k = 0;
-    for (const auto& c : br.children) {
-      while (k < successors_.size() && successors_[k].observation < c.observation) ++k;
-      node& n = nodes_[c.node];
-      if (n.b.empty() && k < successors_.size() && successors_[k].observation == c.observation) {
-        n.b = std::move(successors_[k].next);
-        note_materialised(c.node);
-      }
-    }
-  }
-
-  static double belief_bytes(const belief& b) {
-    return static_cast<double>(b.size() * (sizeof(state_index) + sizeof(real)));
-  }
-  void note_materialised(std::uint32_t id) {
-    if (!std::isfinite(opt_.leaf_belief_budget_mb)) return;
-    materialised_.push_back(id);
-    held_bytes_ += belief_bytes(nodes_[id].b);
-  }
-
-  /// Once the leaf beliefs held exceed the budget (and from then on): drops those this trial
-  /// created or recomputed, except the expanded nodes'. Before that, they are kept for good.
-  void drop_leaf_beliefs() {
-    if (!dropping_ && held_bytes_ > opt_.leaf_belief_budget_mb * 1048576.0) dropping_ = true;
-    if (dropping_)
-      for (std::uint32_t id : materialised_) {
-        node& n = nodes_[id];
-        if (n.branches.empty() && n.parent != no_parent && !n.b.empty()) {
-          held_bytes_ -= belief_bytes(n.b);
-          n.b = belief{};  // frees the storage
-        }
-      }
-    materialised_.clear();
-  }
-
-  real lower(std::uint32_t id) {
-    node& n = nodes_[id];
-    if (n.lower_epoch != epoch_) {
-      n.lower_epoch = epoch_;
-      n.lower_checked = n.global_checked = 0;
-      n.lower = -std::numeric_limits<real>::infinity();
-    }
-    const std::vector<std::uint32_t>* local = n.slice == no_slice ? nullptr : &slice_alphas_[n.slice];
-    const bool stale = n.global_checked < global_alphas_.size() || (local && n.lower_checked < local->size());
-    if (!stale) return n.lower;
-    const belief& b = belief_of(id);
-    real best_global = n.global_checked == 0 ? -std::numeric_limits<real>::infinity() : n.global_lower;
-    for (std::size_t k = n.global_checked; k < global_alphas_.size(); ++k) {
-      const std::uint32_t j = global_alphas_[k];
-      const real v = alphas_[j].dot(b);
-      if (v > best_global) best_global = v, n.best_global = j;
-      if (v > n.lower) n.lower = v, n.best_alpha = j;
-    }
-    n.global_checked = static_cast<std::uint32_t>(global_alphas_.size());
-    n.global_lower = best_global;
-    if (local) {
-      const auto& where = slices_->local_of;
-      for (std::size_t k = n.lower_checked; k < local->size(); ++k) {
-        const std::uint32_t j = (*local)[k];
-        const auto& values = alphas_[j].values;
-        real v = 0.0;
-        for (auto [s, p] : b) v += p * values[where[s]];
-        if (v > n.lower) n.lower = v, n.best_alpha = j;
-      }
-      n.lower_checked = static_cast<std::uint32_t>(local->size());
-    }
-    return n.lower;
+  /// The sawtooth group of a node's points: its slice's, or 0 for beliefs over several slices.
+  [[nodiscard]] std::size_t group_of(std::uint32_t id) const noexcept {
+    return tree_->slice(id) == no_slice ? 0 : tree_->slice(id) + 1;
   }
 
   // Points are only appended between epochs, so a cached U(b) folds in the new ones only.
   real upper(std::uint32_t id) {
-    node& n = nodes_[id];
-    const std::size_t g = group_of(n);
-    if (n.upper_epoch != upper_.epoch() || n.upper_checked < upper_.num_points(g)) (void)belief_of(id);
-    if (n.upper_epoch != upper_.epoch()) {
-      n.upper = upper_.base_value(n.b);
-      n.upper_epoch = upper_.epoch();
-      n.upper_checked = 0;
+    while (upper_cache_.size() < tree_->size()) (void)upper_cache_.push_back(upper_cache{0.0, ~std::uint64_t{0}, 0});
+    upper_cache& n = upper_cache_[id];
+    const std::size_t g = group_of(id);
+    const bool new_epoch = n.epoch != upper_.epoch();
+    if (!new_epoch && n.checked >= upper_.num_points(g)) return n.value;
+    const sparse_row_view b = tree_->belief_of(id);
+    if (new_epoch) {
+      n.value = upper_.base_value(b);
+      n.epoch = upper_.epoch();
+      n.checked = 0;
     }
-    if (n.upper_checked < upper_.num_points(g)) {
-      n.upper = std::min(n.upper, upper_.points_value(n.b, n.upper_checked, g));
-      n.upper_checked = upper_.num_points(g);
+    if (n.checked < upper_.num_points(g)) {
+      n.value = std::min(n.value, upper_.points_value(b, n.checked, g));
+      n.checked = static_cast<std::uint32_t>(upper_.num_points(g));
     }
-    return n.upper;
-  }
-
-  void expand(std::uint32_t id) {
-    if (!nodes_[id].branches.empty()) return;
-    (void)belief_of(id);
-    ++expanded_;
-    const std::size_t na = m_.num_actions();
-    std::vector<branch> branches(na);
-    for (std::size_t a = 0; a < na; ++a) {
-      real r = 0.0;
-      for (auto [s, p] : nodes_[id].b) r += p * m_.reward(s, static_cast<action_index>(a));
-      branches[a].reward = r;
-      updater_.successors(nodes_[id].b, static_cast<action_index>(a), successors_);
-      for (auto& sc : successors_) {
-        const auto c = node_for(std::move(sc.next), id, static_cast<action_index>(a), sc.observation);
-        branches[a].children.push_back({sc.observation, sc.probability, c});
-      }
-    }
-    nodes_[id].branches = std::move(branches);
+    return n.value;
   }
 
   /// Q(b, a) under one bound: the branch's reward plus γ times its children's bound values.
   template <class Bound>
   real q_value(std::uint32_t id, std::size_t a, Bound bound_of) {
-    materialise_branch(id, a);
-    const branch& br = nodes_[id].branches[a];
+    tree_->materialise_branch(id, a);
     real v = 0.0;
-    for (const auto& c : br.children) v += c.probability * bound_of(c.node);
-    return br.reward + gamma_ * v;
+    for (const auto& c : tree_->children(id, a)) v += c.probability * bound_of(c.node);
+    return tree_->branch_of(id, a).reward + gamma_ * v;
   }
   real q_lower(std::uint32_t id, std::size_t a) {
     return q_value(id, a, [this](std::uint32_t c) { return lower(c); });
@@ -433,7 +290,7 @@ class sarsop_engine {
       if (u - l <= eps * scale) break;
       if (t > 0 && u <= target_l && u <= std::max(target_u, l + eps * scale)) break;
       if (t >= opt_.max_depth || (t % 8 == 7 && clock.seconds() >= opt_.timeout_s)) break;
-      expand(id);
+      tree_->expand(id);
       const std::size_t na = m_.num_actions();
       std::size_t best_a = 0;
       real best_qu = -std::numeric_limits<real>::infinity();
@@ -445,26 +302,26 @@ class sarsop_engine {
       const real best_ql = best_q_lower(id).second;
       const real l2 = std::max(target_l, best_ql);
       const real u2 = std::max(target_u, best_ql + eps * scale);
-      const branch& br = nodes_[id].branches[best_a];
-      if (br.children.empty()) break;
+      const auto kids = tree_->children(id, best_a);
+      if (kids.empty()) break;
       std::size_t best_o = 0;
       real best_excess = -std::numeric_limits<real>::infinity();
-      for (std::size_t k = 0; k < br.children.size(); ++k) {
-        const auto& c = br.children[k];
-        const real x = c.probability * (upper(c.node) - lower(c.node) - eps * scale / gamma_);
+      for (std::size_t k = 0; k < kids.size(); ++k) {
+        const real x = kids[k].probability * (upper(kids[k].node) - lower(kids[k].node) - eps * scale / gamma_);
         if (x > best_excess) best_excess = x, best_o = k;
       }
       path_.push_back(id);
       real others_l = 0.0, others_u = 0.0;
-      for (std::size_t k = 0; k < br.children.size(); ++k)
+      for (std::size_t k = 0; k < kids.size(); ++k)
         if (k != best_o) {
-          others_l += br.children[k].probability * lower(br.children[k].node);
-          others_u += br.children[k].probability * upper(br.children[k].node);
+          others_l += kids[k].probability * lower(kids[k].node);
+          others_u += kids[k].probability * upper(kids[k].node);
         }
-      const real p = br.children[best_o].probability;
-      target_l = (l2 - br.reward - gamma_ * others_l) / (gamma_ * p);
-      target_u = (u2 - br.reward - gamma_ * others_u) / (gamma_ * p);
-      id = br.children[best_o].node;
+      const real p = kids[best_o].probability;
+      const real reward = tree_->branch_of(id, best_a).reward;
+      target_l = (l2 - reward - gamma_ * others_l) / (gamma_ * p);
+      target_u = (u2 - reward - gamma_ * others_u) / (gamma_ * p);
+      id = kids[best_o].node;
       scale /= gamma_ < 1.0 ? gamma_ : opt_.undiscounted_depth_factor;
     }
     for (auto it = path_.rbegin(); it != path_.rend(); ++it) {
@@ -473,7 +330,7 @@ class sarsop_engine {
       backup_upper(*it);
       ++backups_;
     }
-    drop_leaf_beliefs();
+    tree_->end_trial();
   }
 
   /// max_a Q_L(b, a) and its action. Q_L(b, a) ≤ Q_U(b, a), so actions are tried by decreasing Q_U
@@ -497,84 +354,14 @@ class sarsop_engine {
 
   /// Adds the best one-step-lookahead alpha vector at the node when it raises L there.
   void backup_lower(std::uint32_t id) {
-    expand(id);
+    tree_->expand(id);
     const std::size_t na = m_.num_actions();
     const real current = lower(id);
     for (std::size_t a = 0; a < na; ++a) qu_[a] = q_upper(id, a);
     const auto [best_a, best_v] = best_q_lower(id);
-    nodes_[id].lower_action = static_cast<std::uint32_t>(best_a);
+    lower_->note_action(*tree_, id, best_a);
     if (!(best_v > current + 1e-12 * (1.0 + std::abs(current)))) return;
-    // α_{a,o}: the best vector at each successor; at impossible observations any vector
-    // will do (it weighs only states outside the support), so take the one best at b.
-    const auto a = static_cast<action_index>(best_a);
-    // Over slices, the vector best at b may hold values on b's slice only, so the fallback is the
-    // best vector over every state.
-    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), sliced() ? nodes_[id].best_global : nodes_[id].best_alpha);
-    for (const auto& c : nodes_[id].branches[best_a].children) {
-      (void)lower(c.node);
-      alpha_for_obs_[c.observation] = nodes_[c.node].best_alpha;
-    }
-    alpha_vector alpha = sliced() ? backup_over_slice(a, nodes_[id].slice) : backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_);
-    alphas_.push_back(std::move(alpha));
-    file_alpha(static_cast<std::uint32_t>(alphas_.size() - 1));
-  }
-
-  /// α_a over the states of `slice` (every state for no_slice): R(s, a) + γ Σ_s′ T(s′|s,a) Σ_o
-  /// O(o|a,s′) α_{a,o}(s′). An observation's successors lie in one slice, where α_{a,o} holds
-  /// values (or it is over every state), so off_slice_ is a safeguard, never a value used.
-  alpha_vector backup_over_slice(action_index a, std::uint32_t slice) {
-    alpha_vector alpha;
-    alpha.action = a;
-    alpha.observed_state = slice == no_slice ? no_observed_state : slice;
-    const auto& slice_of = slices_->slice_of;
-    const auto& local_of = slices_->local_of;
-    const auto value_at = [&](std::uint32_t k, state_index s2) {
-      const auto& v = alphas_[k];
-      if (v.observed_state == no_observed_state) return v.values[s2];
-      return slice_of[s2] == v.observed_state ? v.values[local_of[s2]] : off_slice_;
-    };
-    const auto entry = [&](state_index s) {
-      real x = 0.0;
-      for (auto [s2, t] : m_.transition(s, a)) {
-        real y = 0.0;
-        for (auto [o, q] : m_.observation(a, s2)) y += q * value_at(alpha_for_obs_[o], s2);
-        x += t * y;
-      }
-      return m_.reward(s, a) + gamma_ * x;
-    };
-    if (slice == no_slice) {
-      alpha.values.resize(m_.num_states());
-      for (state_index s = 0; s < m_.num_states(); ++s) alpha.values[s] = entry(s);
-    } else {
-      const auto& members = slices_->members[slice];
-      alpha.values.resize(members.size());
-      for (std::size_t i = 0; i < members.size(); ++i) alpha.values[i] = entry(members[i]);
-    }
-    return alpha;
-  }
-
-  [[nodiscard]] bool sliced() const noexcept { return slices_ != nullptr; }
-  [[nodiscard]] std::size_t group_of(const node& n) const noexcept { return n.slice == no_slice ? 0 : n.slice + 1; }
-
-  /// Finds (or takes) the slices; keeps them when there is more than one and γ < 1 (off a slice a
-  /// vector is worth min R / (1 − γ), which an undiscounted model does not bound).
-  void setup_slices() {
-    if (opt_.mixed_observability == sarsop::observability::off || !(gamma_ < 1.0)) return;
-    std::shared_ptr<const state_slices> found = opt_.slices;
-    if (found) check_slices(m_, *found);
-    else found = std::make_shared<const state_slices>(observation_slices(m_));
-    if (found->num_slices() < 2) return;
-    slices_ = std::move(found);
-    off_slice_ = worst_plan_value(m_);
-    slice_alphas_.assign(slices_->num_slices(), {});
-    upper_.set_groups(slices_->num_slices() + 1);
-  }
-
-  /// Lists vector k under its slice (or as over every state).
-  void file_alpha(std::uint32_t k) {
-    const auto c = alphas_[k].observed_state;
-    if (c == no_observed_state) global_alphas_.push_back(k);
-    else slice_alphas_[c].push_back(k);
+    lower_->add_backup(*tree_, id, best_a);
   }
 
   /// Precondition: backup_lower(id) just ran, so qu_ holds Q_U(b, ·) (adding alpha vectors leaves U alone).
@@ -582,89 +369,28 @@ class sarsop_engine {
     real best = -std::numeric_limits<real>::infinity();
     for (std::size_t a = 0; a < m_.num_actions(); ++a) best = std::max(best, qu_[a]);
     if (best < upper(id) - 1e-12 * (1.0 + std::abs(best)))
-      (void)upper_.add(nodes_[id].b, best, 1e-12, group_of(nodes_[id]));
+      (void)upper_.add(tree_->belief_of(id), best, 1e-12, group_of(id));
   }
 
-  /// Keeps the vectors that are best at some expanded belief (and the root's) or, as last computed,
-  /// at a child under its best lower-bound action, and with δ > 0 those
-  /// not δ-dominated there: α_best dominates α on the ball {b′ : ‖b′ − b‖₁ ≤ δ} when
-  /// (α_best − α)·b ≥ δ/2 · span(α_best − α), since moving δ/2 of mass changes the difference by at
-  /// most that. span(α_best − α) ≤ span(α_best) + span(α) screens most pairs without an O(|S|) pass.
-  void prune_alphas() {
-    const std::size_t k = alphas_.size();
-    std::vector<unsigned char> used(k, 0);
-    const real delta = opt_.delta;
-    std::vector<real> hi, lo;
-    if (delta > 0.0) {
-      hi.resize(k), lo.resize(k);
-      for (std::size_t j = 0; j < k; ++j) {
-        const auto [mn, mx] = std::minmax_element(alphas_[j].values.begin(), alphas_[j].values.end());
-        lo[j] = *mn, hi[j] = *mx;
-      }
-    }
-    for (std::uint32_t id = 0; id < nodes_.size(); ++id) {
-      if (nodes_[id].branches.empty() && id != root_) continue;
-      // The children's best vectors under the node's best action are what its backups combine:
-      // keep them too (as last computed: valid in this epoch, best among the vectors each has seen).
-      if (nodes_[id].lower_action < nodes_[id].branches.size())
-        for (const auto& c : nodes_[id].branches[nodes_[id].lower_action].children) {
-          const node& n = nodes_[c.node];
-          if (n.lower_epoch == epoch_ && n.global_checked > 0) used[n.best_alpha] = 1;
-        }
-      const real l = lower(id);
-      const std::uint32_t best = nodes_[id].best_alpha;
-      used[best] = 1;
-      used[nodes_[id].best_global] = 1;  // over slices, the backups' fallback: one such vector always stays
-      if (!(delta > 0.0)) continue;
-      const auto& vb = alphas_[best].values;
-      for (std::size_t j = 0; j < k; ++j) {
-        if (used[j] || alphas_[j].observed_state != alphas_[best].observed_state) continue;
-        const real margin = l - alphas_[j].dot(nodes_[id].b);
-        if (margin >= 0.5 * delta * ((hi[best] - lo[best]) + (hi[j] - lo[j]))) continue;
-        const auto& vj = alphas_[j].values;
-        real dmin = std::numeric_limits<real>::infinity(), dmax = -dmin;
-        for (std::size_t s = 0; s < vj.size(); ++s) {
-          const real d = vb[s] - vj[s];
-          dmin = std::min(dmin, d), dmax = std::max(dmax, d);
-        }
-        if (margin < 0.5 * delta * (dmax - dmin)) used[j] = 1;
-      }
-    }
-    std::vector<alpha_vector> kept;
-    for (std::size_t j = 0; j < k; ++j)
-      if (used[j]) kept.push_back(std::move(alphas_[j]));
-    alphas_ = std::move(kept);
-    global_alphas_.clear();
-    for (auto& list : slice_alphas_) list.clear();
-    for (std::uint32_t j = 0; j < alphas_.size(); ++j) file_alpha(j);
-    ++epoch_;
-    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * opt_.prune_growth));
-  }
+  struct upper_cache {
+    real value;
+    std::uint64_t epoch;    ///< the sawtooth's epoch it was computed in
+    std::uint32_t checked;  ///< points [0 .. checked) of the node's group folded in
+  };
 
   const sarsop& opt_;
   const M& m_;
-  belief_updater<M> updater_;
   real gamma_;
-  std::vector<alpha_vector> alphas_;
-  std::shared_ptr<const state_slices> slices_;      ///< null: vectors over every state
-  real off_slice_ = 0.0;                            ///< a vector's worth off its slice: min R / (1 − γ)
-  std::vector<std::vector<std::uint32_t>> slice_alphas_;  ///< per slice, the vectors kept on it
-  std::vector<std::uint32_t> global_alphas_;        ///< the vectors over every state
+  std::shared_ptr<const state_slices> slices_;  ///< null: vectors and points over every state
+  std::optional<tree> tree_;
+  std::optional<sarsop_lower_bound<M>> lower_;
   sawtooth_bound upper_;
-  std::deque<node> nodes_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> index_;
+  chunked_vector<upper_cache> upper_cache_;  ///< per tree node
   std::uint32_t root_ = 0;
-  std::uint64_t epoch_ = 0;
-  std::size_t trials_ = 0, backups_ = 0, expanded_ = 0, prune_at_ = 0, upper_prune_at_ = 0;
+  std::size_t trials_ = 0, backups_ = 0, upper_prune_at_ = 0;
   std::vector<std::uint32_t> path_;
-  std::vector<belief_successor> successors_;
-  std::vector<real> w_;
-  std::vector<std::uint32_t> alpha_for_obs_;
   std::vector<real> qu_;
   std::vector<std::uint32_t> order_;
-  std::vector<std::uint32_t> materialised_;  ///< beliefs present now that drop_leaf_beliefs may drop
-  double held_bytes_ = 0.0;  ///< bytes of the beliefs counted by note_materialised and not dropped
-  bool dropping_ = false;
 };
 
 }  // namespace detail

@@ -11,6 +11,7 @@
 /// Points can be kept in groups (`set_groups`): a point only tightens U at beliefs whose support
 /// holds its own, so a solver whose beliefs each lie in one slice of the states (mixed
 /// observability, `state_slices`) files each point under its slice and asks a belief's own group.
+#include <dtplan/concepts/distribution.hpp>
 #include <dtplan/core/sparse_distribution.hpp>
 #include <dtplan/fwd.hpp>
 #include <dtplan/solver/belief.hpp>
@@ -35,7 +36,8 @@ class sawtooth_bound {
       : corner_(std::move(corner_values)), informed_(std::move(informed)), dense_(corner_.size(), 0.0) {}
 
   /// v_c·b.
-  [[nodiscard]] real corner_value(const belief& b) const {
+  template <Distribution B>
+  [[nodiscard]] real corner_value(const B& b) const {
     real v = 0.0;
     for (auto [s, p] : b) v += p * corner_[s];
     return v;
@@ -43,10 +45,14 @@ class sawtooth_bound {
 
   /// U(b). Complexity: O(nnz(b) + Σ_i nnz(b_i)), cut short at the first state a point has
   /// and b lacks. Uses a scratch vector: not thread-safe.
-  [[nodiscard]] real value(const belief& b, std::size_t group = 0) const { return value_without(b, group, nullptr); }
+  template <Distribution B>
+  [[nodiscard]] real value(const B& b, std::size_t group = 0) const {
+    return value_without(b, group, nullptr);
+  }
 
   /// min(v_c·b, max_a Q_a·b): U(b) before the points.
-  [[nodiscard]] real base_value(const belief& b) const {
+  template <Distribution B>
+  [[nodiscard]] real base_value(const B& b) const {
     real best = corner_value(b);
     if (informed_) best = std::min(best, informed_->value(b));
     return best;
@@ -55,13 +61,15 @@ class sawtooth_bound {
   /// The minimum over points first .. num_points()−1 of their sawtooth term at b (+∞ for none).
   /// With `base_value`, this lets a caller that caches U(b) fold in only the points added since:
   /// points are only ever appended until `epoch()` changes.
-  [[nodiscard]] real points_value(const belief& b, std::size_t first, std::size_t group = 0) const {
+  template <Distribution B>
+  [[nodiscard]] real points_value(const B& b, std::size_t first, std::size_t group = 0) const {
     real best = std::numeric_limits<real>::infinity();
     const auto& points = groups_[group];
     if (first >= points.size()) return best;
     const real base = corner_value(b);
-    for (auto [s, p] : b) dense_[s] = p;
-    for (std::size_t i = first; i < points.size(); ++i) best = std::min(best, term(points[i], base));
+    const std::uint64_t support = scatter(b);
+    for (std::size_t i = first; i < points.size(); ++i)
+      if (covers(support, points[i])) best = std::min(best, term(points[i], base));
     for (auto [s, p] : b) dense_[s] = 0.0;
     return best;
   }
@@ -71,13 +79,16 @@ class sawtooth_bound {
 
   /// Adds (b, v) when it lowers U(b) by more than `margin`; returns whether it did.
   /// A point at a corner acts as a lowered corner value (its term is v_c·b + (v − v_c(s))·b(s)).
-  bool add(belief b, real v, real margin = 1e-12, std::size_t group = 0) {
+  /// The point keeps its own copy of b.
+  template <Distribution B>
+  bool add(const B& b, real v, real margin = 1e-12, std::size_t group = 0) {
     if (!(v < value(b, group) - margin)) return false;
     const real excess = v - corner_value(b);
-    std::vector<real> inverse;
-    inverse.reserve(b.size());
-    for (auto [s, p] : b) inverse.push_back(1.0 / p);
-    groups_[group].push_back({std::move(b), std::move(inverse), v, excess});
+    point pt{{}, {}, v, excess, 0};
+    pt.b.reserve(b.size());
+    pt.inverse.reserve(b.size());
+    for (auto [s, p] : b) pt.b.add(s, p), pt.inverse.push_back(1.0 / p), pt.signature |= signature_bit(s);
+    groups_[group].push_back(std::move(pt));
     ++total_;
     return true;
   }
@@ -121,15 +132,16 @@ class sawtooth_bound {
   [[nodiscard]] const std::vector<real>& corner_values() const noexcept { return corner_; }
 
  private:
-  real value_without(const belief& b, std::size_t group, const std::vector<unsigned char>* removed) const {
+  template <Distribution B>
+  real value_without(const B& b, std::size_t group, const std::vector<unsigned char>* removed) const {
     const auto& points = groups_[group];
     const real base = corner_value(b);
     real best = base;
     if (informed_) best = std::min(best, informed_->value(b));
     if (points.empty()) return best;
-    for (auto [s, p] : b) dense_[s] = p;
+    const std::uint64_t support = scatter(b);
     for (std::size_t i = 0; i < points.size(); ++i) {
-      if (removed && (*removed)[i]) continue;
+      if ((removed && (*removed)[i]) || !covers(support, points[i])) continue;
       best = std::min(best, term(points[i], base));
     }
     for (auto [s, p] : b) dense_[s] = 0.0;
@@ -141,7 +153,21 @@ class sawtooth_bound {
     std::vector<real> inverse;  ///< 1 / b_i(s) over the support: the ratio loop multiplies
     real value;
     real excess;  ///< v_i − v_c·b_i (≤ 0 for a useful point)
+    std::uint64_t signature;  ///< the support's states folded onto 64 bits (`signature_bit`)
   };
+
+  // A point's term is finite only where b covers its support. Folding supports onto 64 bits
+  // (state s to bit s mod 64) gives a test of one AND that never rejects a covering b, and rejects
+  // most others without reading the point's states (exactly, with up to 64 states).
+  static std::uint64_t signature_bit(state_index s) noexcept { return std::uint64_t{1} << (s & 63u); }
+  static bool covers(std::uint64_t support, const point& pt) noexcept { return (pt.signature & ~support) == 0; }
+  /// Scatters b into dense_ and returns its support's signature.
+  template <Distribution B>
+  std::uint64_t scatter(const B& b) const {
+    std::uint64_t support = 0;
+    for (auto [s, p] : b) dense_[s] = p, support |= signature_bit(s);
+    return support;
+  }
 
   /// v_c·b + excess_i · min_s b(s)/b_i(s), with b scattered in dense_; +∞ when the ratio is 0.
   real term(const point& pt, real base) const {
