@@ -11,6 +11,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -375,4 +376,20 @@ TEST_CASE("a factored document keeps what the file wrote: names, NumValues, keyw
   auto bad = doc;
   bad.rewards[0].entries[0] = {.instance = {"-"}, .values = {}, .keyword = "uniform"};
   CHECK_THROWS_WITH_AS(flatten_pomdpx(bad, "bad"), doctest::Contains("'uniform' in a <ValueTable>"), error);
+}
+
+TEST_CASE("io's one file reader: a POMDPX file kept gzip-compressed reads as itself, also named without .gz") {
+  namespace fs = std::filesystem;
+  DTPLAN_SKIP_UNLESS_BUILT(std::system("gzip --version > /dev/null 2>&1") == 0, "gzip absent");
+  const fs::path d = fs::temp_directory_path() / "dtplan_io_gzip";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const sparse_pomdp tiger = read_pomdp(test::data_dir() / "tiger.pomdp");
+  write_pomdpx(tiger, d / "tiger.pomdpx");
+  REQUIRE(std::system(("gzip -c '" + (d / "tiger.pomdpx").string() + "' > '" + (d / "packed.pomdpx.gz").string() + "'")
+                          .c_str()) == 0);
+  require_same_model(read_pomdpx(d / "packed.pomdpx.gz"), tiger, 0.0);
+  require_same_model(read_pomdpx(d / "packed.pomdpx"), tiger, 0.0);  // only packed.pomdpx.gz exists
+  CHECK_THROWS_WITH_AS((void)read_pomdpx(d / "absent.pomdpx"), doctest::Contains("cannot open the file"), error);
+  fs::remove_all(d);
 }
