@@ -8,7 +8,12 @@
 #include <dtplan/solver/policy_iteration.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 
+#include "../support.hpp"
 #include "generators.hpp"
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 #include <doctest/doctest.h>
 
@@ -123,4 +128,33 @@ TEST_CASE("value iteration over a compact copy refuses an undiscounted model and
   CHECK_THROWS_WITH_AS(solve(value_iteration{}, c), doctest::Contains("needs a discounted model"), error);
   CHECK_THROWS_AS(solve(value_iteration{.epsilon = 0.0}, compact_mdp<float>(test::random_sparse_mdp(10, 2, 2, 1))),
                   error);
+}
+
+TEST_CASE("Jacobi sweeps split across threads give the bits of one thread") {
+#if defined(_OPENMP)
+  constexpr bool openmp = true;
+#else
+  constexpr bool openmp = false;
+#endif
+  DTPLAN_SKIP_UNLESS_BUILT(openmp, "built without OpenMP (DTPLAN_WITH_OPENMP off or no OpenMP in the compiler)");
+#if defined(_OPENMP)
+  // Above detail::parallel_sweep_threshold states, so the sweeps do split.
+  const sparse_mdp m = test::random_sparse_mdp(60'000, 3, 4, 11);
+  const compact_mdp<float> c(m);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const mdp_solution one = solve(value_iteration{.epsilon = 1e-6}, m);
+  const mdp_solution one_float = solve(value_iteration{.epsilon = 1e-6}, c);
+  omp_set_num_threads(std::max(2, threads));
+  const mdp_solution two = solve(value_iteration{.epsilon = 1e-6}, m);
+  const mdp_solution two_float = solve(value_iteration{.epsilon = 1e-6}, c);
+  omp_set_num_threads(threads);
+  CHECK(one.iterations == two.iterations);
+  CHECK(one.values == two.values);
+  CHECK(one.policy == two.policy);
+  CHECK(one.bound == two.bound);
+  CHECK(one_float.iterations == two_float.iterations);
+  CHECK(one_float.values == two_float.values);
+  CHECK(one_float.policy == two_float.policy);
+#endif
 }
