@@ -66,6 +66,9 @@ for n in $SIZES; do
     done
   done
   aitb=$(for rep in $(seq 1 "$REPS"); do awk -v k="$SWEEPS" '/^time_s/ { printf "%.4f\n", 1000 * $2 / k }' "$OUT/raw/aitoolbox_${n}_$rep.txt"; done | median)
+  aitb_cpu=$(for rep in $(seq 1 "$REPS"); do sed -n 's/.*vi_cpu_s \([^ ]*\).*/\1/p' "$OUT/raw/aitoolbox_${n}_$rep.txt" | awk -v k="$SWEEPS" '{ printf "%.4f\n", 1000 * $1 / k }'; done | median)
+  cpu1=$(for rep in $(seq 1 "$REPS"); do counter "$OUT/raw/dtplan_${n}_1t_$rep.json" "bm_sweep/$idx" cpu_time; done | median)
+  cpu1f=$(for rep in $(seq 1 "$REPS"); do counter "$OUT/raw/dtplan_${n}_1t_$rep.json" "bm_sweep_compact/$idx" cpu_time; done | median)
   nnz=$(counter "$OUT/raw/dtplan_${n}_1t_1.json" "bm_sweep/$idx" nnz)
   cells=()
   for threads in 1 2; do
@@ -76,6 +79,9 @@ for n in $SIZES; do
     done
   done
   printf '%-16s %8.3g | %10s | %22s %22s | %22s %22s\n' "random_$n" "$nnz" "$aitb" "${cells[0]}" "${cells[1]}" "${cells[2]}" "${cells[3]}" | tee -a "$OUT/summary.txt"
+  awk -v n="random_$n" -v a="$aitb_cpu" -v d="$cpu1" -v f="$cpu1f" 'BEGIN {
+    printf "%-16s CPU time per sweep, one thread: AI-Toolbox %.2f ms, dtplan double %.2f ms (%.2fx), float %.2f ms (%.2fx)\n", n, a, d, a / d, f, a / f }' |
+    tee -a "$OUT/summary.txt"
 done
 echo "load after: $(load)" >>"$OUT/machine.txt"
-echo "(x: AI-Toolbox ms per sweep / dtplan ms per sweep, medians of $REPS; bw: the sweep's bytes per second over a dot product's read bandwidth on as many threads; raw: $OUT)" | tee -a "$OUT/summary.txt"
+echo "(x: AI-Toolbox ms per sweep / dtplan ms per sweep, wall unless said, medians of $REPS; bw: the sweep's bytes per second over a dot product's read bandwidth on as many threads; raw: $OUT)" | tee -a "$OUT/summary.txt"
