@@ -35,7 +35,8 @@ int main() {
   const real risk = check(chain, "P=? [ F \"unsafe\" ]").value;            // check
   const auto sim = simulate(task, grid_agent{}, plan.policy, {.episodes = 1000, .seed = 1, .sigma = 0.02});
 
-  std::printf("%zu states, %zu actions; value iteration %s in %zu sweeps\n", m.num_states(), m.num_actions(),
+  std::printf("%zu states, %zu actions; value iteration %s in %zu sweeps\n", static_cast<std::size_t>(m.num_states()),
+              static_cast<std::size_t>(m.num_actions()),
               std::string(to_string(plan.status)).c_str(), plan.iterations);
   std::printf("P(F unsafe) = %.4f; simulated: catch rate %.3f, collision rate %.3f\n", risk, sim.catch_rate,
               sim.collision_rate);
