@@ -178,6 +178,15 @@ class parser {
   }
 
   static formula_ptr make(state_formula f) { return std::make_shared<const state_formula>(std::move(f)); }
+  /// `C<=k` / `I=k` after its letter: the symbol, then the step count.
+  void step_bound(reward_formula& r, reward_formula::kind op, const char* symbol, const std::string& expected,
+                  const std::string& hint) {
+    next();
+    expect_symbol(symbol, expected, hint);
+    r.op = op;
+    r.steps = to_steps(peek());
+    next();
+  }
   /// A node `left op right`, at the left operand's column.
   static formula_ptr binary(state_formula::kind op, formula_ptr left, formula_ptr right) {
     state_formula f;
@@ -397,17 +406,11 @@ class parser {
       f.reward.target = path_operand();
       --depth_;
     } else if (is_identifier("C")) {
-      next();
-      expect_symbol("<=", "'<=' after C (cumulative reward up to k steps)", "e.g. R=? [ C<=10 ]");
-      f.reward.op = reward_formula::kind::cumulative;
-      f.reward.steps = to_steps(peek());
-      next();
+      step_bound(f.reward, reward_formula::kind::cumulative, "<=", "'<=' after C (cumulative reward up to k steps)",
+                 "e.g. R=? [ C<=10 ]");
     } else if (is_identifier("I")) {
-      next();
-      expect_symbol("=", "'=' after I (instantaneous reward at step k)", "e.g. R=? [ I=10 ]");
-      f.reward.op = reward_formula::kind::instantaneous;
-      f.reward.steps = to_steps(peek());
-      next();
+      step_bound(f.reward, reward_formula::kind::instantaneous, "=", "'=' after I (instantaneous reward at step k)",
+                 "e.g. R=? [ I=10 ]");
     } else {
       fail(t, "a reward formula: F, C<=k or I=k", "e.g. R=? [ F \"goal\" ]");
     }
