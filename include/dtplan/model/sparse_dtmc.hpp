@@ -7,6 +7,7 @@
 /// state rewards are one value per state, transition rewards one per non-zero
 /// (both empty when absent).
 #include <dtplan/core/error.hpp>
+#include <dtplan/core/labels.hpp>
 #include <dtplan/core/sparse_distribution.hpp>
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/detail/csr_builder.hpp>
@@ -69,15 +70,9 @@ class sparse_dtmc {
   }
   [[nodiscard]] const sparse_distribution& initial_distribution() const noexcept { return initial_; }
 
-  [[nodiscard]] bool has_label(std::string_view name) const { return find(name) != nullptr; }
+  [[nodiscard]] bool has_label(std::string_view name) const { return find_label(labels_, name) != nullptr; }
   /// Throws `error` naming the known labels when `name` is not one of them.
-  [[nodiscard]] const state_set& label(std::string_view name) const {
-    if (const state_set* set = find(name)) return *set;
-    std::string known;
-    for (const auto& [n, s] : labels_) known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
-    throw error({.message = "unknown label \"" + std::string(name) + "\"",
-                 .expected = known.empty() ? "a label (the chain has none)" : "one of " + known});
-  }
+  [[nodiscard]] const state_set& label(std::string_view name) const { return label_or_throw(labels_, name); }
   [[nodiscard]] const std::vector<std::pair<std::string, state_set>>& labels() const noexcept { return labels_; }
 
   [[nodiscard]] std::span<const real> state_rewards() const noexcept { return state_rewards_; }
@@ -88,12 +83,6 @@ class sparse_dtmc {
   [[nodiscard]] const model_metadata& metadata() const noexcept { return metadata_; }
 
  private:
-  [[nodiscard]] const state_set* find(std::string_view name) const {
-    for (const auto& [n, s] : labels_)
-      if (n == name) return &s;
-    return nullptr;
-  }
-
   state_index num_states_ = 0;
   std::vector<nnz_index> row_offsets_{0};
   std::vector<state_index> columns_;

@@ -19,6 +19,7 @@
 #include <dtplan/concepts/mdp.hpp>
 #include <dtplan/concepts/policy.hpp>
 #include <dtplan/core/error.hpp>
+#include <dtplan/core/labels.hpp>
 #include <dtplan/core/sparse_distribution.hpp>
 #include <dtplan/core/state_set.hpp>
 #include <dtplan/fwd.hpp>
@@ -169,13 +170,9 @@ class induced_dtmc {
   }
 
   [[nodiscard]] const sparse_distribution& initial_distribution() const noexcept { return initial_; }
-  [[nodiscard]] bool has_label(std::string_view name) const { return find(name) != nullptr; }
+  [[nodiscard]] bool has_label(std::string_view name) const { return find_label(labels_, name) != nullptr; }
   [[nodiscard]] const state_set& label(std::string_view name) const {
-    if (const state_set* set = find(name)) return *set;
-    std::string known;
-    for (const auto& [n, s] : labels_) known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
-    throw error({.message = "unknown label \"" + std::string(name) + "\"", .expected = "one of " + known,
-                 .hint = "pass a state_label to induce() to define it"});
+    return label_or_throw(labels_, name, "pass a state_label to induce() to define it");
   }
   [[nodiscard]] const std::vector<std::pair<std::string, state_set>>& labels() const noexcept { return labels_; }
   /// R(s, π(s)) (expected under π for a randomised policy): the model's reward as a state reward.
@@ -188,12 +185,6 @@ class induced_dtmc {
     return error({.message = "the policy chooses an action the model does not have in state " + std::to_string(s),
                   .expected = "an action below " + std::to_string(num_actions), .found = std::to_string(a)});
   }
-  [[nodiscard]] const state_set* find(std::string_view name) const {
-    for (const auto& [n, s] : labels_)
-      if (n == name) return &s;
-    return nullptr;
-  }
-
   const M* model_;
   const P* policy_;
   std::vector<std::pair<std::string, state_set>> labels_;
