@@ -38,7 +38,8 @@ int run_authors(const task_config& config, const Task& task, const sparse_mdp& m
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   report["protocol"] = "authors";
-  std::fprintf(stderr, "[catch] solve: value iteration on %zu states (the authors' protocol)\n", m.num_states());
+  std::fprintf(stderr, "[catch] solve: value iteration on %zu states (the authors' protocol)\n",
+               static_cast<std::size_t>(m.num_states()));
   const mdp_solution sol = plan_authors(m);
   report["policy_time_s"] = sol.time_s;
   report["solver"] = {{"algorithm", "value_iteration"}, {"status", std::string(to_string(sol.status))},
