@@ -158,7 +158,7 @@ nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
   curve << "k,log10_k,mu,sigma,p_unsafe,row\n";
   for (const authors_row& row : authors_rows) {
     const fs::path file = dir / (std::string(row.file) + ".json");
-    if (!fs::exists(file)) throw error({.message = "the authors' configuration is missing", .where = {file.string()}});
+    if (!fs::exists(file)) throw error({.message = "the authors' configuration is missing", .where = source_location{file.string()}});
     const task_config c = read_task_config(file);
     with_task(c, [&](const auto& task) {
       if constexpr (is_authors_task<std::decay_t<decltype(task)>>) {
@@ -175,8 +175,8 @@ nlohmann::json run_authors_protocol(const fs::path& dir, const fs::path& out) {
         for (std::size_t k = 1; k <= 1000; ++k)
           curve << k << ',' << std::log10(static_cast<double>(k)) << ',' << o.mu << ',' << o.sigma << ',' << by_k[k - 1]
                 << ',' << row.file << '\n';
-        std::printf("%-22s %7zu %4zu | %7s %5s | %6zu %6zu | %9s %9s | %8.4f %8s | %7.3fs\n", row.file, m.num_states(),
-                    m.num_actions(), sim.reached ? std::to_string(sim.steps).c_str() : "fail", row.paper_steps,
+        std::printf("%-22s %7zu %4zu | %7s %5s | %6zu %6zu | %9s %9s | %8.4f %8s | %7.3fs\n", row.file,
+                    std::size_t{m.num_states()}, std::size_t{m.num_actions()}, sim.reached ? std::to_string(sim.steps).c_str() : "fail", row.paper_steps,
                     chain.states, chain.transitions, "140/501", "", p,
                     std::isnan(row.paper_unsafe) ? "-" : std::to_string(row.paper_unsafe).substr(0, 4).c_str(), sol.time_s);
         nlohmann::json chains = nlohmann::json::array();
@@ -268,7 +268,10 @@ nlohmann::json print_pomdp_checks(const fs::path& dir, double pomdp_timeout) {
   std::printf("\nPOMDP policies checked: P(F unsafe) of the SARSOP-like policy on its belief chain (sound bounds, 10^5 "
               "beliefs) beside the MDP policy of the same task\n%-52s %6s %6s | %8s %10s %10s | %10s %10s %8s %8s | %9s\n",
               "row", "states", "obs", "plan s", "L(b0)", "U(b0)", "P lower", "P upper", "beliefs", "check s", "MDP P");
-  for (const auto& [file, label] : pomdp_check_rows) {
+  for (const auto& row : pomdp_check_rows) {
+    // Named copies, not structured bindings: clang 14 cannot capture those in the lambda below.
+    const char* const file = row[0];
+    const char* const label = row[1];
     const fs::path path = dir / (std::string(file) + ".json");
     if (!fs::exists(path)) {
       std::printf("%-52s skipped: %s not found\n", label, path.string().c_str());
@@ -288,8 +291,8 @@ nlohmann::json print_pomdp_checks(const fs::path& dir, double pomdp_timeout) {
         auto chain = induce(underlying, vi.policy);
         chain.add_label("unsafe", labels[0].second);
         const real mdp_unsafe = check(chain, "P=? [ F \"unsafe\" ]").value;
-        std::printf("%-52s %6zu %6zu | %8.2f %10.6g %10.6g | %10.6g %10.6g %8zu %8.2f | %9.6g\n", label, m.num_states(),
-                    m.num_observations(), s.time_s, s.lower, s.upper, r.lower, r.upper, r.explored_beliefs, r.time_s,
+        std::printf("%-52s %6zu %6zu | %8.2f %10.6g %10.6g | %10.6g %10.6g %8zu %8.2f | %9.6g\n", label,
+                    std::size_t{m.num_states()}, std::size_t{m.num_observations()}, s.time_s, s.lower, s.upper, r.lower, r.upper, r.explored_beliefs, r.time_s,
                     mdp_unsafe);
         rows.push_back({{"row", file},
                         {"label", label},

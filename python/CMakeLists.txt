@@ -12,8 +12,7 @@ set(_package_dir ${CMAKE_CURRENT_BINARY_DIR}/dtplan)
 pybind11_add_module(dtplan_python MODULE NO_EXTRAS
   src/module.cpp src/models.cpp src/solve.cpp src/verify.cpp src/task.cpp)
 target_link_libraries(dtplan_python PRIVATE dtplan::dtplan)
-# -Wno-maybe-uninitialized: GCC 12 misreads the library's designated-initialiser errors (as in the tool's build).
-target_compile_options(dtplan_python PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
+target_compile_options(dtplan_python PRIVATE -Wall -Wextra)
 set_target_properties(dtplan_python PROPERTIES OUTPUT_NAME _dtplan LIBRARY_OUTPUT_DIRECTORY ${_package_dir}
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 

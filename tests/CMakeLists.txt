@@ -14,9 +14,7 @@ target_compile_definitions(dtplan_test_main PUBLIC
 target_compile_definitions(dtplan_test_main PRIVATE
   DTPLAN_BENCHMARK_DATA="${DTPLAN_BENCHMARK_DATA}"
   DTPLAN_REQUIRE_BENCHMARK_DATA_DEFAULT=$<BOOL:${DTPLAN_REQUIRE_BENCHMARK_DATA}>)
-# GCC 12 warns falsely (maybe-uninitialized, restrict) on designated initialisers of aggregates holding strings.
-target_compile_options(dtplan_test_main PUBLIC -Wall -Wextra -Wpedantic
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
+target_compile_options(dtplan_test_main PUBLIC -Wall -Wextra -Wpedantic)
 
 set(DTPLAN_TEST_GROUPS core io solver pomdp verify synthesis robot task sim)
 foreach(group IN LISTS DTPLAN_TEST_GROUPS)

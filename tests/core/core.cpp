@@ -70,7 +70,7 @@ TEST_CASE("sparse_distribution: constructors") {
 
 TEST_CASE("error: formats location, expectation, finding and hint") {
   const error e({.message = "bad token",
-                 .where = {.file = "tiger.pomdp", .line = 12, .column = 7},
+                 .where = source_location{.file = "tiger.pomdp", .line = 12, .column = 7},
                  .expected = "a number",
                  .found = "'abc'",
                  .hint = "probabilities are decimal numbers"});
@@ -78,8 +78,8 @@ TEST_CASE("error: formats location, expectation, finding and hint") {
   CHECK(e.where().line == 12);
   CHECK(e.expected() == "a number");
   CHECK(std::string(error("plain").what()) == "plain");
-  CHECK(std::string(error({.message = "m", .where = {.file = "f"}}).what()) == "f: m");
-  CHECK(std::string(error({.message = "m", .where = {.file = "", .line = 3}}).what()) == "line 3: m");
+  CHECK(std::string(error({.message = "m", .where = source_location{.file = "f"}}).what()) == "f: m");
+  CHECK(std::string(error({.message = "m", .where = source_location{.file = "", .line = 3}}).what()) == "line 3: m");
 }
 
 TEST_CASE("stop_criteria compose to the tightest limit of each kind") {

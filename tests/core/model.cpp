@@ -77,7 +77,7 @@ TEST_CASE("sparse_mdp_builder: every error names what and where") {
 
   sparse_mdp_builder short_row(2, 1);
   short_row.add_transition(0, 0, 1, 1.0).add_transition(1, 0, 0, 0.7);
-  CHECK_THROWS_WITH_AS(std::move(short_row).build(),
+  CHECK_THROWS_WITH_AS((void)std::move(short_row).build(),
                        "probabilities of row (state 1, action 0) do not sum to one: expected 1 within 1.0000000000000001e-09, found 0.69999999999999996",
                        error);
   sparse_mdp_builder loose(1, 1, 1e-3);
@@ -182,7 +182,7 @@ TEST_CASE("sparse_pomdp: observations in CSR per action over next states") {
 
   sparse_pomdp_builder bad(1, 1, 2);
   bad.add_transition(0, 0, 0, 1.0).add_observation(0, 0, 1, 0.6);
-  CHECK_THROWS_WITH_AS(std::move(bad).build(),
+  CHECK_THROWS_WITH_AS((void)std::move(bad).build(),
                        doctest::Contains("observation row (action 0, next state 0) do not sum to one"), error);
   CHECK_THROWS_WITH_AS(sparse_pomdp_builder(1, 1, 2).add_observation(0, 0, 2, 1.0),
                        doctest::Contains("observation index out of range"), error);
@@ -215,7 +215,7 @@ TEST_CASE("sparse_dtmc: labels, rewards, initial distribution from \"init\"") {
 
   sparse_dtmc_builder bad(2);
   bad.add_transition(0, 1, 1.0);
-  CHECK_THROWS_WITH_AS(std::move(bad).build(), doctest::Contains("row (state 1) do not sum to one"), error);
+  CHECK_THROWS_WITH_AS((void)std::move(bad).build(), doctest::Contains("row (state 1) do not sum to one"), error);
 
   const sparse_dtmc raw(2, {0, 1, 2}, {1, 1}, {1.0, 0.5}, sparse_distribution::point(0));
   const auto report = check_model(raw);

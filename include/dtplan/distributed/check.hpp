@@ -151,7 +151,7 @@ class block_checker {
       if (name == f.name) return set;
     std::string known;
     for (const auto& [name, set] : d_.labels) known += (known.empty() ? "\"" : ", \"") + name + "\"";
-    throw error({.message = "unknown label \"" + f.name + "\"", .where = {"property", 1, f.column},
+    throw error({.message = "unknown label \"" + f.name + "\"", .where = source_location{"property", 1, f.column},
                  .expected = known.empty() ? "a label (the chain has none)" : "one of " + known,
                  .hint = "labels come from the .lab file or the model's predicates"});
   }

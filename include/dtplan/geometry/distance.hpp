@@ -65,14 +65,14 @@ struct gjk_simplex {
 /// is inside a full tetrahedron (the cores intersect).
 inline bool reduce_to_closest(gjk_simplex& s) {
   auto keep = [&s](std::initializer_list<std::pair<int, real>> entries) {
-    std::array<gjk_vertex, 4> v{};
+    std::array<gjk_vertex, 4> v;  // Eigen members are not zeroed: only the n kept are read back
     int n = 0;
     for (auto [i, l] : entries) {
       v[n] = s.v[i];
       s.lambda[n] = l;
       ++n;
     }
-    s.v = v;
+    for (int k = 0; k < n; ++k) s.v[k] = v[k];
     s.size = n;
   };
   auto segment = [&](int ia, int ib) {

@@ -77,7 +77,7 @@ class appl_policy_reader {
     const std::size_t num_obs_values = count(*set, "numObsValue", "<AlphaVector>", 1);
     const std::size_t declared = count(*set, "numVectors", "<AlphaVector>", 0);
     if (length > options_.max_entries / std::max<std::size_t>(declared, 1))
-      throw error({.message = "in <AlphaVector>: the policy declares more values than the limit", .where = {.file = file_},
+      throw error({.message = "in <AlphaVector>: the policy declares more values than the limit", .where = source_location{.file = file_},
                    .expected = "vectorLength × numVectors at most " + std::to_string(options_.max_entries) +
                                " (appl_policy_read_options::max_entries)",
                    .found = std::to_string(length) + " × " + std::to_string(declared),

@@ -34,7 +34,7 @@ class atomic_ofstream : public std::ofstream {
                  ("." + target_.filename().string() + ".tmp-" + std::to_string(static_cast<long long>(::getpid())));
     open(temporary_, mode);
     if (!is_open())
-      throw error({.message = "cannot write the file", .where = {.file = target_.string()},
+      throw error({.message = "cannot write the file", .where = source_location{.file = target_.string()},
                    .hint = "check that the directory exists and is writable"});
     done_ = false;
   }
@@ -70,7 +70,7 @@ class atomic_ofstream : public std::ofstream {
     close();
     if (!written || fail()) {
       remove_temporary();
-      throw error({.message = "error while writing the file (is the disk full?)", .where = {.file = target_.string()}});
+      throw error({.message = "error while writing the file (is the disk full?)", .where = source_location{.file = target_.string()}});
     }
     if (durability_ == durability::synced) {
       const int fd = ::open(temporary_.c_str(), O_RDONLY);
@@ -78,14 +78,14 @@ class atomic_ofstream : public std::ofstream {
       if (fd >= 0) ::close(fd);
       if (!synced) {
         remove_temporary();
-        throw error({.message = "cannot flush the file to disk", .where = {.file = target_.string()}});
+        throw error({.message = "cannot flush the file to disk", .where = source_location{.file = target_.string()}});
       }
     }
     std::error_code ec;
     std::filesystem::rename(temporary_, target_, ec);
     if (ec) {
       remove_temporary();
-      throw error({.message = "cannot move the written file into place: " + ec.message(), .where = {.file = target_.string()}});
+      throw error({.message = "cannot move the written file into place: " + ec.message(), .where = source_location{.file = target_.string()}});
     }
   }
 

@@ -58,7 +58,7 @@ namespace dtplan {
 [[nodiscard]] inline sparse_pomdp read_pomdp(const std::filesystem::path& path, const cassandra_options& options = {}) {
   cassandra_model m = read_cassandra(path, options);
   if (!m.is_pomdp())
-    throw error({.message = "the file is an MDP, not a POMDP", .where = {.file = path.string()},
+    throw error({.message = "the file is an MDP, not a POMDP", .where = source_location{.file = path.string()},
                  .expected = "an 'observations:' line in the preamble", .found = "none",
                  .hint = "read it with read_mdp, or read_model"});
   return std::get<sparse_pomdp>(std::move(m.model));
@@ -68,7 +68,7 @@ namespace dtplan {
 [[nodiscard]] inline sparse_mdp read_mdp(const std::filesystem::path& path, const cassandra_options& options = {}) {
   cassandra_model m = read_cassandra(path, options);
   if (m.is_pomdp())
-    throw error({.message = "the file is a POMDP, not an MDP", .where = {.file = path.string()},
+    throw error({.message = "the file is a POMDP, not an MDP", .where = source_location{.file = path.string()},
                  .expected = "no 'observations:' line", .found = "observations",
                  .hint = "read it with read_pomdp (its as_mdp() is the underlying MDP), or read_model"});
   return std::get<sparse_mdp>(std::move(m.model));

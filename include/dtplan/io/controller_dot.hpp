@@ -87,7 +87,7 @@ class dot_lexer {
       advance();
       for (;;) {
         if (pos_ >= text_.size())
-          throw error({.message = "unterminated quoted string", .where = {file_, t.line, t.column},
+          throw error({.message = "unterminated quoted string", .where = source_location{file_, t.line, t.column},
                        .expected = "a closing '\"'"});
         const char d = text_[pos_];
         if (d == '"') break;
@@ -125,7 +125,7 @@ class dot_lexer {
       advance();
       return t;
     }
-    throw error({.message = "unexpected character", .where = {file_, t.line, t.column},
+    throw error({.message = "unexpected character", .where = source_location{file_, t.line, t.column},
                  .expected = "an identifier, a quoted string, a number or one of { } [ ] ; , = ->",
                  .found = printable(c)});
   }
@@ -173,7 +173,7 @@ class dot_lexer {
         advance(), advance();
         while (pos_ < text_.size() && text_.substr(pos_, 2) != "*/") advance();
         if (pos_ >= text_.size())
-          throw error({.message = "unterminated comment", .where = {file_, line, column}, .expected = "a closing */"});
+          throw error({.message = "unterminated comment", .where = source_location{file_, line, column}, .expected = "a closing */"});
         advance(), advance();
       } else {
         return;
@@ -361,7 +361,7 @@ class dot_controller_reader {
     fail_at(token_, std::move(found), std::move(expected), std::move(hint));
   }
   [[noreturn]] void fail_at(const dot_token& at, std::string found, std::string expected, std::string hint = {}) const {
-    throw error({.message = "cannot read the controller", .where = {lexer_.file(), at.line, at.column},
+    throw error({.message = "cannot read the controller", .where = source_location{lexer_.file(), at.line, at.column},
                  .expected = std::move(expected), .found = std::move(found), .hint = std::move(hint)});
   }
 

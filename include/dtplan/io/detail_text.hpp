@@ -38,7 +38,7 @@ inline std::string read_gzip_file(const std::filesystem::path& path) {
   quoted += "'";
   const std::string command = "gzip -dc " + quoted + " 2>/dev/null";
   FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw error({.message = "cannot run gzip to decompress", .where = {path.string()}});
+  if (!pipe) throw error({.message = "cannot run gzip to decompress", .where = source_location{path.string()}});
   std::string out;
   {
     // The gzip trailer holds the uncompressed size modulo 2^32: reserve it, so the text is not copied as it grows.
@@ -54,7 +54,7 @@ inline std::string read_gzip_file(const std::filesystem::path& path) {
   std::size_t got = 0;
   while ((got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, got);
   if (::pclose(pipe) != 0)
-    throw error({.message = "gzip could not decompress the file", .where = {path.string()},
+    throw error({.message = "gzip could not decompress the file", .where = source_location{path.string()},
                  .hint = "is it a gzip file, and is gzip installed?"});
   return out;
 }
@@ -68,7 +68,7 @@ inline std::string read_whole_file(const std::filesystem::path& given) {
   if (path.extension() == ".gz" && std::filesystem::is_regular_file(path)) return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in || std::filesystem::is_directory(path))
-    throw error({.message = "cannot open the file", .where = {.file = path.string()},
+    throw error({.message = "cannot open the file", .where = source_location{.file = path.string()},
                  .hint = "check that the file exists and is readable"});
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
@@ -82,7 +82,7 @@ inline std::string read_whole_file(const std::filesystem::path& given) {
     buffer << in.rdbuf();
     text = std::move(buffer).str();
   }
-  if (in.bad()) throw error({.message = "error while reading file", .where = {.file = path.string()}});
+  if (in.bad()) throw error({.message = "error while reading file", .where = source_location{.file = path.string()}});
   return text;
 }
 

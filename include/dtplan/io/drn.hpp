@@ -177,19 +177,19 @@ void write_drn(std::ostream& out, const D& d, std::span<const prism_reward_struc
               std::string(line.substr(0, 40)));
     }
   }
-  if (type.empty()) throw error({.message = "missing @type line", .where = {source}, .expected = "@type: DTMC"});
+  if (type.empty()) throw error({.message = "missing @type line", .where = source_location{source}, .expected = "@type: DTMC"});
   if (!have_states || num_states == 0)
-    throw error({.message = "missing or zero @nr_states", .where = {source}, .expected = "@nr_states and a positive count"});
-  if (!model) throw error({.message = "missing @model line", .where = {source}});
+    throw error({.message = "missing or zero @nr_states", .where = source_location{source}, .expected = "@nr_states and a positive count"});
+  if (!model) throw error({.message = "missing @model line", .where = source_location{source}});
   // Refused before allocating: a count the rest of the file cannot hold ("state i" and "action a"
   // lines, at least 8 and 7 bytes each), then the configured limit.
   // (Small counts go on to the line-by-line checks, whose messages say more.)
   if (const std::size_t held = (text.size() - in.offset()) / 15 + 1; num_states > held && num_states > (std::size_t{1} << 16))
-    throw error({.message = "@nr_states announces more states than the file can hold", .where = {source},
+    throw error({.message = "@nr_states announces more states than the file can hold", .where = source_location{source},
                  .expected = "at most " + std::to_string(held) + " (a state and an action line each)",
                  .found = std::to_string(num_states)});
   if (num_states > options.max_states)
-    throw error({.message = "too many states", .where = {source},
+    throw error({.message = "too many states", .where = source_location{source},
                  .expected = "at most " + std::to_string(options.max_states) + " (prism_read_options::max_states)",
                  .found = std::to_string(num_states), .hint = "raise prism_read_options::max_states if the model is genuine"});
 
@@ -260,14 +260,14 @@ void write_drn(std::ostream& out, const D& d, std::span<const prism_reward_struc
     }
   }
   if (current + 1 != static_cast<long long>(num_states))
-    throw error({.message = "fewer states than @nr_states", .where = {source, in.line_number()},
+    throw error({.message = "fewer states than @nr_states", .where = source_location{source, in.line_number()},
                  .expected = std::to_string(num_states), .found = std::to_string(current + 1)});
-  if (!have_action) throw error({.message = "the last state has no action", .where = {source, in.line_number()}});
+  if (!have_action) throw error({.message = "the last state has no action", .where = source_location{source, in.line_number()}});
   prism_model out;
   try {
     out.dtmc = std::move(builder).build();
   } catch (const error& e) {
-    throw error({.message = e.message(), .where = {source}, .expected = e.expected(), .found = e.found(), .hint = e.hint()});
+    throw error({.message = e.message(), .where = source_location{source}, .expected = e.expected(), .found = e.found(), .hint = e.hint()});
   }
   for (std::size_t i = 0; i < rewards.size(); ++i)
     out.rewards.push_back({i < reward_names.size() ? reward_names[i] : "rew" + std::to_string(i), std::move(rewards[i]), {}});

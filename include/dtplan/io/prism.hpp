@@ -126,7 +126,7 @@ inline void parse_prism_sta(std::string_view text, const std::string& source, st
                             std::vector<std::string>& variables, std::vector<std::int64_t>& valuations) {
   detail::prism_text::line_reader in(text, source);
   variables.clear();
-  if (!in.next_line()) throw error({.message = "empty state file", .where = {source}, .expected = "a line \"(v1,...,vn)\""});
+  if (!in.next_line()) throw error({.message = "empty state file", .where = source_location{source}, .expected = "a line \"(v1,...,vn)\""});
   in.expect('(', "'(' before the variable names");
   while (!in.consume(')')) {
     const std::string_view v = in.field(",)");

@@ -42,7 +42,7 @@ using state_labels = std::vector<std::pair<std::string, state_set>>;
   std::size_t line = 0, pos = 0;
   auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
   auto fail = [&](std::size_t column, std::string message, std::string expected, std::string found, std::string hint = {}) {
-    throw error({.message = std::move(message), .where = {file_name, line, column}, .expected = std::move(expected),
+    throw error({.message = std::move(message), .where = source_location{file_name, line, column}, .expected = std::move(expected),
                  .found = std::move(found), .hint = std::move(hint)});
   };
   auto shown = [](std::string_view s) { return "\"" + std::string(s.substr(0, 60)) + (s.size() > 60 ? "...\"" : "\""); };

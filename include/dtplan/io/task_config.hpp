@@ -174,7 +174,7 @@ class config_reader {
   [[noreturn]] void fail(const std::string& pointer, const std::string& expected, const json& found,
                          const std::string& hint = {}) const {
     throw error({.message = "invalid configuration value at " + (pointer.empty() ? std::string("/") : pointer),
-                 .where = {.file = file_},
+                 .where = source_location{.file = file_},
                  .expected = expected,
                  .found = found.is_discarded() ? std::string("nothing") : found.dump(),
                  .hint = hint});
@@ -187,7 +187,7 @@ class config_reader {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string list;
       for (auto k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw error({.message = "unknown configuration key " + pointer + "/" + key, .where = {.file = file_},
+      throw error({.message = "unknown configuration key " + pointer + "/" + key, .where = source_location{.file = file_},
                    .expected = "one of: " + list, .found = "\"" + key + "\"",
                    .hint = "remove the key or correct its spelling"});
     }
@@ -464,10 +464,10 @@ inline void read_config_body(const json& root, task_config& c, const config_read
       if (text[i] == '\n') ++line, column = 1;
       else ++column;
     }
-    throw error({.message = "malformed JSON", .where = {.file = file, .line = line, .column = column},
+    throw error({.message = "malformed JSON", .where = source_location{.file = file, .line = line, .column = column},
                  .expected = "a JSON object", .found = e.what()});
   } catch (const io_detail::json::exception& e) {  // e.g. a number past the range of a double
-    throw error({.message = "malformed JSON", .where = {.file = file}, .expected = "numbers within the range of a double",
+    throw error({.message = "malformed JSON", .where = source_location{.file = file}, .expected = "numbers within the range of a double",
                  .found = e.what()});
   }
   task_config c;

@@ -95,7 +95,7 @@ namespace detail {
                                       const std::string& expected, const std::string& found,
                                       const std::string& hint = {}) {
   throw error({.message = "invalid configuration value at " + pointer + ": " + what,
-               .where = {.file = c.source}, .expected = expected, .found = found, .hint = hint});
+               .where = source_location{.file = c.source}, .expected = expected, .found = found, .hint = hint});
 }
 
 inline std::string text_of(const point<3>& p) {
@@ -323,7 +323,7 @@ decltype(auto) with_composed_task(const task_config& c, const uniform_grid<3>& w
     return std::forward<F>(f)(mdp<task>(std::move(p)));
   } catch (const error& e) {
     if (!e.where().file.empty() || c.source.empty()) throw;
-    throw error({.message = e.message(), .where = {.file = c.source}, .expected = e.expected(), .found = e.found(),
+    throw error({.message = e.message(), .where = source_location{.file = c.source}, .expected = e.expected(), .found = e.found(),
                  .hint = e.hint()});
   }
 }
@@ -337,7 +337,7 @@ decltype(auto) with_authors_task(const task_config& c, const uniform_grid<3>& ws
     return std::forward<F>(f)(mdp<task>(std::move(p)));
   } catch (const error& e) {
     if (!e.where().file.empty() || c.source.empty()) throw;
-    throw error({.message = e.message(), .where = {.file = c.source}, .expected = e.expected(), .found = e.found(),
+    throw error({.message = e.message(), .where = source_location{.file = c.source}, .expected = e.expected(), .found = e.found(),
                  .hint = e.hint()});
   }
 }

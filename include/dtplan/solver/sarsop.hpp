@@ -84,8 +84,10 @@ struct sarsop {
   /// expanded node). Beyond it, the leaf beliefs a trial creates or recomputes are dropped when the
   /// trial ends and recomputed from their parent's when a backup needs them: memory stays near
   /// this plus the expanded beliefs, for the recomputation time. Infinity keeps every belief; the
-  /// bounds do not depend on it.
-  double leaf_belief_budget_mb = 64.0;
+  /// bounds do not depend on it. 16 MB: recomputing a dropped belief is one update of its parent's,
+  /// cheap beside the bound evaluations a trial does at it (trials per CPU second within noise of
+  /// 64 MB's on Hallway, TagAvoid and RockSample_5_5, at half the peak memory on Hallway).
+  double leaf_belief_budget_mb = 16.0;
   double progress_interval_s = 1.0;       ///< seconds between progress reports (stage "sarsop")
   progress_callback progress{};
   bound_options bounds{};                 ///< for the blind, QMDP and FIB initial bounds

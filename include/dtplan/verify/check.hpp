@@ -150,7 +150,7 @@ class checker {
           try {
             (void)dtmc_.label(f.name);
           } catch (const error& e) {
-            throw error({.message = "unknown label \"" + f.name + "\"", .where = {"property", 1, f.column},
+            throw error({.message = "unknown label \"" + f.name + "\"", .where = source_location{"property", 1, f.column},
                          .expected = e.expected(), .hint = "labels come from the .lab file or the model's predicates"});
           }
         }

@@ -141,7 +141,7 @@ inline bool holds_at(const pctl::state_formula& f, std::span<const std::pair<std
     case k::label:
       for (const auto& [name, set] : labels)
         if (name == f.name) return set.contains(s);
-      throw error({.message = "unknown label \"" + f.name + "\"", .where = {"property", 1, f.column},
+      throw error({.message = "unknown label \"" + f.name + "\"", .where = source_location{"property", 1, f.column},
                    .expected = labels.empty() ? std::string("a label (none is defined)") : "one of the labels given",
                    .hint = "define it in the labels file (LABEL: STATE STATE ...), or name a state of the model"});
     case k::negation: return !holds_at(*f.left, labels, s);
@@ -152,7 +152,7 @@ inline bool holds_at(const pctl::state_formula& f, std::span<const std::pair<std
     case k::probability:
     case k::reward: break;
   }
-  throw error({.message = "a nested P or R operator", .where = {"property", 1, f.column}});
+  throw error({.message = "a nested P or R operator", .where = source_location{"property", 1, f.column}});
 }
 
 /// The model states from which the path formula's outcome is open: for `φ U ψ`, those that reach ψ
@@ -218,7 +218,7 @@ frontier_reward_bounds reward_frontier(const M& m, const pctl::state_formula& to
   }
   if (rmin < 0.0)
     throw error({.message = "expected rewards to reach a target need non-negative rewards",
-                 .where = {"property", 1, top.column}, .expected = "every R(s, a) >= 0",
+                 .where = source_location{"property", 1, top.column}, .expected = "every R(s, a) >= 0",
                  .found = "a smallest reward of " + std::to_string(rmin),
                  .hint = "check R=? [ C<=k ] or R=? [ I=k ], which take rewards of any sign"});
   state_set target(n);
@@ -286,7 +286,7 @@ inline policy_check_result check_product_reward_bounds(const product_chain& prod
   const pctl::state_formula& top = *property.formula;
   using k = pctl::state_formula::kind;
   if (top.reward.op == pctl::reward_formula::kind::reachability && has_operator(*top.reward.target))
-    throw error({.message = "a nested P or R operator in the reward's target", .where = {"property", 1, top.reward.target->column},
+    throw error({.message = "a nested P or R operator in the reward's target", .where = source_location{"property", 1, top.reward.target->column},
                  .expected = "labels combined with !, &, |, =>", .found = pctl::to_string(*top.reward.target),
                  .hint = "its value at unexplored beliefs is unknown, so no sound bound follows"});
   const std::string& frontier = options.product.frontier_label;
@@ -333,21 +333,21 @@ inline policy_check_result check_product_reward_bounds(const product_chain& prod
   const pctl::state_formula& top = *property.formula;
   using k = pctl::state_formula::kind;
   if (top.op != k::probability && top.op != k::reward)
-    throw error({.message = "check-policy bounds a P or an R operator", .where = {"property", 1, top.column},
+    throw error({.message = "check-policy bounds a P or an R operator", .where = source_location{"property", 1, top.column},
                  .expected = "P=? [ ... ], P~p [ ... ], R=? [ F ... ], R~r [ C<=k ] ...", .found = pctl::to_string(top),
                  .hint = "put the Boolean combination inside P [ ... ]"});
   policy_check_result r;
   if (top.op == k::reward) {
     if (!rewards)
       throw error({.message = "bounds on an expected reward need the frontier's reward intervals",
-                   .where = {"property", 1, top.column},
+                   .where = source_location{"property", 1, top.column},
                    .hint = "use check_policy or check_controller, which compute them from the model"});
     r = detail::check_product_reward_bounds(product, property, *rewards, options);
   } else {
     const pctl::path_formula& path = top.path;
     for (const auto* operand : {path.left.get(), path.right.get()})
       if (operand && detail::has_operator(*operand))
-        throw error({.message = "a nested P or R operator inside the path formula", .where = {"property", 1, operand->column},
+        throw error({.message = "a nested P or R operator inside the path formula", .where = source_location{"property", 1, operand->column},
                      .expected = "labels combined with !, &, |, =>", .found = pctl::to_string(*operand),
                      .hint = "its value at unexplored beliefs is unknown, so no sound bound follows"});
     const std::string& frontier = options.product.frontier_label;

@@ -9,7 +9,7 @@
 ///   most probable paths, then bisection on i; each candidate checked exactly by `check`). Because
 ///   a subsystem holds every path inside it, it usually needs far fewer paths than the path set.
 /// - Output: paths as text (JSON is the CLI's: nlohmann/json stays in io/), the subsystem as
-///   Graphviz DOT (`boost::write_graphviz`) and as PRISM explicit files (io/prism.hpp's writers).
+///   Graphviz DOT (in `boost::write_graphviz`'s layout) and as PRISM explicit files (io/prism.hpp's writers).
 #include <dtplan/concepts/dtmc.hpp>
 #include <dtplan/core/error.hpp>
 #include <dtplan/core/sparse_distribution.hpp>
@@ -24,10 +24,8 @@
 #include <dtplan/verify/pctl_parser.hpp>
 #include <dtplan/verify/precompute.hpp>
 
-#include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
-#include <boost/graph/graphviz.hpp>
 #include <boost/graph/visitors.hpp>
 
 #include <algorithm>
@@ -165,7 +163,7 @@ template <Dtmc D>
   using k = pctl::state_formula::kind;
   const pctl::state_formula& f = *property.formula;
   auto unsupported = [&](std::string what) {
-    return error({.message = "counterexamples: " + what, .where = {"property", 1, f.column},
+    return error({.message = "counterexamples: " + what, .where = source_location{"property", 1, f.column},
                   .expected = "P<=p [ F psi ], P<=p [ phi U psi ], P<p [ ... ] or P=? [ ... ]",
                   .found = property.text,
                   .hint = "counterexamples are sets of paths that reach psi; express the unsafe event as reachability"});
@@ -259,33 +257,22 @@ inline void write_paths_text(std::ostream& out, const counterexample_result& r) 
         << pctl::detail::number_text(r.subsystem->probability) << '\n';
 }
 
-/// The subsystem as Graphviz DOT (`boost::write_graphviz`): vertices named by their original
-/// state index ("outside" for the sink), ψ-states drawn as double circles, edges labelled with P.
+/// The subsystem as Graphviz DOT, in `boost::write_graphviz`'s layout (vertices, then edges in each
+/// vertex's successor order): vertices named by their original state index ("outside" for the sink),
+/// ψ-states drawn as double circles, edges labelled with P. Written directly from the chain: GCC 12 reads
+/// an uninitialised `boost::optional` into `adjacency_list`'s edge iterator (-Wmaybe-uninitialized), and a
+/// graph copy was all that went through it.
 inline void write_subsystem_dot(std::ostream& out, const critical_subsystem& c) {
-  struct vertex_data {
-    std::string name;
-    bool target = false;
-  };
-  struct edge_data {
-    real probability = 0.0;
-  };
-  using graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, vertex_data, edge_data>;
   const std::size_t m = c.dtmc.num_states();
-  graph g(m);
   const state_set& target = c.dtmc.label("target");
-  for (std::size_t i = 0; i < m; ++i) {
-    g[i].name = i + 1 < m ? std::to_string(c.states[i]) : "outside";
-    g[i].target = target.contains(i);
-    for (auto [t, p] : c.dtmc.successors(static_cast<state_index>(i))) add_edge(i, t, edge_data{p}, g);
-  }
-  boost::write_graphviz(
-      out, g,
-      [&](std::ostream& o, std::size_t v) {
-        o << "[label=\"" << g[v].name << '"' << (g[v].target ? ", shape=doublecircle" : "") << ']';
-      },
-      [&](std::ostream& o, const boost::graph_traits<graph>::edge_descriptor& e) {
-        o << "[label=\"" << pctl::detail::number_text(g[e].probability) << "\"]";
-      });
+  out << "digraph G {\n";
+  for (std::size_t i = 0; i < m; ++i)
+    out << i << "[label=\"" << (i + 1 < m ? std::to_string(c.states[i]) : "outside") << '"'
+        << (target.contains(i) ? ", shape=doublecircle" : "") << "];\n";
+  for (std::size_t i = 0; i < m; ++i)
+    for (auto [t, p] : c.dtmc.successors(static_cast<state_index>(i)))
+      out << i << "->" << t << " [label=\"" << pctl::detail::number_text(p) << "\"];\n";
+  out << "}\n";
 }
 
 /// The subsystem as PRISM explicit files (`.tra`, `.lab`), for re-checking with PRISM or Storm.

@@ -164,7 +164,7 @@ class parser {
   }
   [[noreturn]] void fail(const token& t, const std::string& expected, const std::string& hint = "") const {
     throw error({.message = "malformed property",
-                 .where = {source_, t.line, t.column},
+                 .where = source_location{source_, t.line, t.column},
                  .expected = expected,
                  .found = describe(t),
                  .hint = hint});
@@ -442,7 +442,7 @@ class parser {
     if ((f.op == k::probability || f.op == k::reward) && f.cmp == comparison::query && !top) {
       token t;
       t.type = token::kind::identifier;
-      t.text = f.op == k::probability ? "P" : "R";
+      t.text.assign(1, f.op == k::probability ? 'P' : 'R');  // not `= "P"`: GCC 12 misfires -Wrestrict on it
       t.column = f.column;
       t.line = line_of(f.column);
       fail(t, "a bounded operator (" + t.text + "<=p, " + t.text + ">=p, ...) inside a formula",

@@ -20,7 +20,7 @@ struct cassandra_diagnostics {
   /// An error located by line only: a row or list whose fault is known after its last token.
   [[noreturn]] void fail_line(std::size_t line, std::string message, std::string expected, std::string found,
                               std::string hint = {}) const {
-    throw error({.message = std::move(message), .where = {.file = file, .line = line},
+    throw error({.message = std::move(message), .where = source_location{.file = file, .line = line},
                  .expected = std::move(expected), .found = std::move(found), .hint = std::move(hint)});
   }
 

@@ -90,7 +90,7 @@ class cassandra_lexer {
 
   [[noreturn]] void throw_at(const token& t, std::string message, std::string expected, std::string found,
                              std::string hint = {}) const {
-    throw error({.message = std::move(message), .where = {.file = diagnostics_.file, .line = t.line, .column = t.column},
+    throw error({.message = std::move(message), .where = source_location{.file = diagnostics_.file, .line = t.line, .column = t.column},
                  .expected = std::move(expected), .found = std::move(found), .hint = std::move(hint)});
   }
   [[noreturn]] void fail(const token& t, std::string message, std::string expected, std::string hint = {}) const {

@@ -177,7 +177,7 @@ void read_reward_entries(line_reader& in, const char* kind, std::size_t num_stat
                          Slot&& slot) {
   const std::string& source = in.source();
   if (!in.next_line())
-    throw error({.message = std::string("empty ") + kind + " reward file", .where = {source},
+    throw error({.message = std::string("empty ") + kind + " reward file", .where = source_location{source},
                  .expected = "a line \"states entries\""});
   const auto n = in.integer<std::size_t>("the number of states");
   const auto k = in.integer<std::size_t>("the number of entries");
@@ -192,7 +192,7 @@ void read_reward_entries(line_reader& in, const char* kind, std::size_t num_stat
   }
   if (count != k)
     throw error({.message = std::string("the number of ") + kind + " rewards differs from the header",
-                 .where = {source, in.line_number()}, .expected = std::to_string(k), .found = std::to_string(count)});
+                 .where = source_location{source, in.line_number()}, .expected = std::to_string(k), .found = std::to_string(count)});
 }
 
 }  // namespace dtplan::detail::prism_text

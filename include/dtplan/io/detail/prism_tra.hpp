@@ -34,7 +34,7 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
                             std::vector<std::string>* actions) {
   line_reader in(text, source);
   if (!in.next_line())
-    throw error({.message = "empty transition file", .where = {source}, .expected = "a line \"states transitions\""});
+    throw error({.message = "empty transition file", .where = source_location{source}, .expected = "a line \"states transitions\""});
   if (in.line().starts_with("dtmc") || in.line().starts_with("mdp") || in.line().starts_with("ctmc"))
     in.fail("this is Storm's explicit format, not PRISM's", "a first line \"states transitions\"",
             "\"" + std::string(in.line()) + "\"", "replace the first line by the counts \"n m\"");
@@ -99,7 +99,7 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
     }
   }
   if (rows.size() != m)
-    throw error({.message = "fewer transitions than the header announces", .where = {source, in.line_number()},
+    throw error({.message = "fewer transitions than the header announces", .where = source_location{source, in.line_number()},
                  .expected = std::to_string(m) + " transitions", .found = std::to_string(rows.size())});
   // CSR by counting sort on the row (stable), then each row sorted by column with duplicates summed.
   std::vector<nnz_index> offsets(std::size_t{num_states} + 1, 0);
@@ -119,7 +119,7 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
     const auto first = order.begin() + static_cast<std::ptrdiff_t>(offsets[s]);
     const auto last = order.begin() + static_cast<std::ptrdiff_t>(offsets[s + 1]);
     if (first == last)
-      throw error({.message = "state " + std::to_string(s) + " has no outgoing transition", .where = {source},
+      throw error({.message = "state " + std::to_string(s) + " has no outgoing transition", .where = source_location{source},
                    .hint = "every state of a DTMC needs a distribution; PRISM adds a self-loop to deadlock states"});
     if (!std::is_sorted(first, last, [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; }))
       std::stable_sort(first, last, [&](std::size_t a, std::size_t b) { return cols[a] < cols[b]; });
@@ -139,7 +139,7 @@ inline tra_arrays parse_tra(std::string_view text, const std::string& source, co
     out_offsets[s + 1] = columns.size();
     if (!(std::abs(sum - 1.0) <= options.tolerance))
       throw error({.message = "the probabilities of state " + std::to_string(s) + " do not sum to one",
-                   .where = {source, first_line[s], 1},
+                   .where = source_location{source, first_line[s], 1},
                    .expected = "1 within " + io_detail::format_real(options.tolerance),
                    .found = detail::number(sum),
                    .hint = "the row starts at this line"});

@@ -22,7 +22,7 @@ inline boost::property_tree::ptree read_xml_tree(std::string_view text, const st
     std::istringstream in{std::string(text)};
     boost::property_tree::read_xml(in, doc);
   } catch (const boost::property_tree::xml_parser_error& e) {
-    throw error({.message = "malformed XML: " + e.message(), .where = {.file = file, .line = e.line()},
+    throw error({.message = "malformed XML: " + e.message(), .where = source_location{.file = file, .line = e.line()},
                  .hint = std::move(hint)});
   }
   return doc;
@@ -38,7 +38,7 @@ inline std::string trimmed(const std::string& s) {
 /// An error "in <element>: message" of `file`.
 [[noreturn]] inline void fail_in_element(const std::string& file, const std::string& element, std::string message,
                                          std::string expected = {}, std::string found = {}, std::string hint = {}) {
-  throw error({.message = "in " + element + ": " + std::move(message), .where = {.file = file},
+  throw error({.message = "in " + element + ": " + std::move(message), .where = source_location{.file = file},
                .expected = std::move(expected), .found = std::move(found), .hint = std::move(hint)});
 }
 

@@ -23,7 +23,7 @@ namespace dtplan::detail {
 /// An error at the column of `f` in the property text.
 [[nodiscard]] inline error located(const pctl::state_formula& f, std::string message, std::string expected = "",
                                    std::string hint = "") {
-  return error({.message = std::move(message), .where = {"property", 1, f.column}, .expected = std::move(expected),
+  return error({.message = std::move(message), .where = source_location{"property", 1, f.column}, .expected = std::move(expected),
                 .hint = std::move(hint)});
 }
 
