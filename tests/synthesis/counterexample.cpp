@@ -212,6 +212,11 @@ TEST_CASE("counterexample: smallest path set above the threshold, its mass, and 
   CHECK(dot.str().find("digraph") != std::string::npos);
   CHECK(dot.str().find("doublecircle") != std::string::npos);
   CHECK(dot.str().find("outside") != std::string::npos);
+  // Boost.Graph's write_graphviz layout: vertices by local index (the original state as the label), then edges.
+  CHECK(dot.str().rfind("digraph G {\n0[label=\"0\"];\n1[label=\"2\"];\n2[label=\"6\"];\n"
+                        "3[label=\"12\", shape=doublecircle];\n4[label=\"outside\"];\n0->", 0) == 0);
+  CHECK(dot.str().find("\n2->1 [label=\"") != std::string::npos);  // the lap 6 → 2
+  CHECK(dot.str().ends_with("\"];\n}\n"));
 }
 
 TEST_CASE("counterexample: property that holds, strict bound, path limit, unsupported operators") {
