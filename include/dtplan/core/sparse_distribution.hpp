@@ -210,4 +210,13 @@ class sparse_distribution {
   std::vector<real> probabilities_;
 };
 
+/// The most probable index of `d` (the lowest on ties; 0 for an empty distribution): a model's start state.
+[[nodiscard]] inline std::uint32_t most_probable(const sparse_distribution& d) {
+  std::uint32_t best = 0;
+  real best_p = -1.0;
+  for (auto [i, p] : d)
+    if (p > best_p) best = i, best_p = p;
+  return best;
+}
+
 }  // namespace dtplan

@@ -81,13 +81,7 @@ class compact_mdp {
   [[nodiscard]] std::size_t num_transitions() const noexcept { return columns_.size(); }
   [[nodiscard]] real reward(state_index s, action_index a) const { return rewards_[row(s, a)]; }
   [[nodiscard]] const sparse_distribution& initial_distribution() const noexcept { return initial_; }
-  [[nodiscard]] state_index initial_state() const {
-    state_index best = 0;
-    real best_p = -1.0;
-    for (auto [s, p] : initial_)
-      if (p > best_p) best = s, best_p = p;
-    return best;
-  }
+  [[nodiscard]] state_index initial_state() const { return most_probable(initial_); }
 
   /// T̃(· | s, a) as stored, probabilities widened to `real` (the rounded model, for generic algorithms).
   [[nodiscard]] sparse_distribution transition(state_index s, action_index a) const {

@@ -69,13 +69,7 @@ class sparse_mdp {
 
   /// The start distribution; `initial_state()` is its most probable state (the lowest index on ties).
   [[nodiscard]] const sparse_distribution& initial_distribution() const noexcept { return initial_; }
-  [[nodiscard]] state_index initial_state() const {
-    state_index best = 0;
-    real best_p = -1.0;
-    for (auto [s, p] : initial_)
-      if (p > best_p) best = s, best_p = p;
-    return best;
-  }
+  [[nodiscard]] state_index initial_state() const { return most_probable(initial_); }
 
   [[nodiscard]] std::span<const nnz_index> row_offsets() const noexcept { return row_offsets_; }
   [[nodiscard]] std::span<const state_index> columns() const noexcept { return columns_; }
