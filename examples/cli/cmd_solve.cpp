@@ -60,6 +60,12 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
                  .hint = "the MDP solvers solve the discounted infinite-horizon problem"});
   const std::string algorithm = req.algorithm.empty() ? "vi" : req.algorithm;
   const real epsilon = req.epsilon.value_or(1e-6);
+  const std::string storage = req.storage.empty() ? "double" : req.storage;
+  if (storage != "double" && storage != "float")
+    throw error({.message = "invalid --storage", .expected = "double or float", .found = storage});
+  if (storage == "float" && algorithm != "vi")
+    throw error({.message = "--storage float is value iteration's (--algorithm vi)", .found = "--algorithm " + algorithm,
+                 .hint = "the float copy is swept Jacobi; the other algorithms read the double model"});
   stop_criteria stop;
   if (req.timeout_s) {
     if (!(*req.timeout_s > 0.0))
@@ -86,7 +92,9 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
   cli::mpi_run launcher;  // under mpirun: the distributed value iteration (mpi_cli.hpp); otherwise inactive
   if (launcher.solve(m, algorithm, vi, r)) {
     if (!launcher.root()) return r.status == solver_status::interrupted ? cli::interrupted_by_signal : cli::ok;
-  } else if (algorithm == "vi" || algorithm == "gs")
+  } else if (storage == "float")
+    r = solve(vi, compact_mdp<float>(m));
+  else if (algorithm == "vi" || algorithm == "gs")
     r = solve(vi, m);
   else if (algorithm == "topological")
     r = solve(topological_value_iteration{.epsilon = epsilon, .discount = req.discount, .stop = stop,
@@ -126,6 +134,7 @@ int solve_mdp(const solve_request& req, const sparse_mdp& m) {
                      {"transitions", m.num_transitions()},
                      {"discount", discount},
                      {"epsilon", epsilon},
+                     {"storage", storage},
                      {"status", std::string(to_string(r.status))},
                      {"iterations", r.iterations},
                      {"residual", number_or_null(r.residual)},
@@ -180,6 +189,9 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--epsilon", req->epsilon, "MDP: guaranteed |V - V*| <= E (default 1e-6)");
        cmd->add_option("--precision", req->precision, "POMDP: target bound gap at the start belief");
        cmd->add_option("--discount", req->discount, "override the model's discount");
+       cmd->add_option("--storage", req->storage,
+                       "vi: double (default), or float: sweep a copy with float probabilities and 32-bit offsets "
+                       "(8 bytes per non-zero); the bound still holds for the model as read, rounding included");
        cmd->add_option("--horizon", req->horizon,
                        "POMDP: solve the H-step problem (sarsop: on the model unrolled over H steps, whose policy "
                        "--policy writes; pbvi: H backups); also how an undiscounted model without an absorbing goal "

@@ -34,6 +34,7 @@ struct solve_request {
   std::optional<std::size_t> horizon; ///< --horizon H: POMDP, solve the H-step problem (sarsop, pbvi)
   std::string mixed_observability;    ///< --mixed-observability auto|off (sarsop); empty: auto
   bool cpu_time = false;              ///< --cpu-time: sarsop's --timeout and time_s in process CPU time (as pomdpsol's)
+  std::string storage;                ///< --storage double|float (vi): sweep the model or its float copy; empty: double
 };
 
 /// The POMDP solver entry point; empty until solve_pomdp.cpp sets it.

@@ -8,8 +8,14 @@
 #include <dtplan/solver/policy_iteration.hpp>
 #include <dtplan/solver/value_iteration.hpp>
 
+#include "../cli_support.hpp"
 #include "../support.hpp"
 #include "generators.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -157,4 +163,23 @@ TEST_CASE("Jacobi sweeps split across threads give the bits of one thread") {
   CHECK(one_float.values == two_float.values);
   CHECK(one_float.policy == two_float.policy);
 #endif
+}
+
+TEST_CASE("dtplan solve --storage float: the float copy's bound, the same value, bad uses refused") {
+  using dtplan::test::quoted;
+  using dtplan::test::run;
+  DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(dtplan::test::tool()), "the dtplan tool is not built");
+  const auto grid = dtplan::test::data_dir() / "grid.mdp";
+  const auto exact = run("solve " + quoted(grid) + " --mdp --algorithm vi --epsilon 1e-9 --json");
+  const auto rounded = run("solve " + quoted(grid) + " --mdp --algorithm vi --storage float --epsilon 1e-4 --json");
+  REQUIRE(exact.status == 0);
+  REQUIRE(rounded.status == 0);
+  const auto e = nlohmann::json::parse(exact.out), f = nlohmann::json::parse(rounded.out);
+  CHECK(e["storage"] == "double");
+  CHECK(f["storage"] == "float");
+  CHECK(f["status"] == "converged");
+  CHECK(f["bound"].get<double>() <= 1e-4);
+  CHECK(std::abs(f["value_initial"].get<double>() - e["value_initial"].get<double>()) <= f["bound"].get<double>() + 1e-9);
+  CHECK(run("solve " + quoted(grid) + " --mdp --algorithm gs --storage float").status == 2);
+  CHECK(run("solve " + quoted(grid) + " --mdp --storage half").status == 2);
 }
