@@ -30,8 +30,12 @@ class atomic_ofstream : public std::ofstream {
   explicit atomic_ofstream(std::filesystem::path target, durability d = durability::synced,
                            std::ios::openmode mode = std::ios::out | std::ios::trunc)
       : target_(std::move(target)), durability_(d) {
-    temporary_ = target_.parent_path() /
-                 ("." + target_.filename().string() + ".tmp-" + std::to_string(static_cast<long long>(::getpid())));
+    // Appended piece by piece: GCC 12's -Wrestrict misfires on `"literal" + std::string&&`.
+    std::string name = ".";
+    name += target_.filename().string();
+    name += ".tmp-";
+    name += std::to_string(static_cast<long long>(::getpid()));
+    temporary_ = target_.parent_path() / name;
     open(temporary_, mode);
     if (!is_open())
       throw error({.message = "cannot write the file", .where = source_location{.file = target_.string()},

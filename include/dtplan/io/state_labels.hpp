@@ -45,7 +45,12 @@ using state_labels = std::vector<std::pair<std::string, state_set>>;
     throw error({.message = std::move(message), .where = source_location{file_name, line, column}, .expected = std::move(expected),
                  .found = std::move(found), .hint = std::move(hint)});
   };
-  auto shown = [](std::string_view s) { return "\"" + std::string(s.substr(0, 60)) + (s.size() > 60 ? "...\"" : "\""); };
+  auto shown = [](std::string_view s) {  // appended: GCC 12's -Wrestrict misfires on `"literal" + std::string&&`
+    std::string out = "\"";
+    out += s.substr(0, 60);
+    out += s.size() > 60 ? "...\"" : "\"";
+    return out;
+  };
   while (pos <= text.size()) {
     ++line;
     const std::size_t end = std::min(text.find('\n', pos), text.size());
