@@ -37,7 +37,8 @@ struct pomdpx_variable {
   std::vector<std::string> values;  ///< value names (letters, digits, '_', '-', '.'; a letter or '_' first)
   bool observed = false;            ///< state variables only: fullyObs="true"
   bool numbered = false;            ///< declared by <NumValues> (values s0 s1 …, o0 …, a0 …), written back so
-  std::string prev_name, curr_name; ///< state variables: vnamePrev / vnameCurr when not name_0 / name_1
+  std::string prev_name{}, curr_name{};  ///< state variables: vnamePrev / vnameCurr when not name_0 / name_1
+                                        ///< (default-initialised: brace lists may leave them out)
 
   [[nodiscard]] std::string prev() const { return prev_name.empty() ? name + "_0" : prev_name; }
   [[nodiscard]] std::string curr() const { return curr_name.empty() ? name + "_1" : curr_name; }
@@ -47,7 +48,7 @@ struct pomdpx_variable {
 struct pomdpx_entry {
   std::vector<std::string> instance;
   std::vector<real> values;
-  std::string keyword;  ///< "uniform" or "identity" in place of the numbers (conditional tables)
+  std::string keyword{};  ///< "uniform" or "identity" in place of the numbers (conditional tables)
 };
 
 /// A `<CondProb>` (of a state or observation variable) or a `<Func>` (a reward).
