@@ -131,8 +131,8 @@ TEST_CASE("value iteration over a compact copy refuses an undiscounted model and
   sparse_mdp_builder b(2, 1);
   b.add_transition(0, 0, 1, 1.0).add_transition(1, 0, 1, 1.0).set_reward(0, 0, 1.0).set_discount(1.0);
   const compact_mdp<float> c(std::move(b).build());
-  CHECK_THROWS_WITH_AS(solve(value_iteration{}, c), doctest::Contains("needs a discounted model"), error);
-  CHECK_THROWS_AS(solve(value_iteration{.epsilon = 0.0}, compact_mdp<float>(test::random_sparse_mdp(10, 2, 2, 1))),
+  CHECK_THROWS_WITH_AS((void)solve(value_iteration{}, c), doctest::Contains("needs a discounted model"), error);
+  CHECK_THROWS_AS((void)solve(value_iteration{.epsilon = 0.0}, compact_mdp<float>(test::random_sparse_mdp(10, 2, 2, 1))),
                   error);
 }
 

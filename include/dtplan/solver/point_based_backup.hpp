@@ -14,9 +14,10 @@
 #include <dtplan/solver/belief.hpp>
 
 #include <algorithm>
+#include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <ranges>
 #include <span>
 #include <utility>
 #include <vector>
@@ -63,7 +64,11 @@ struct alpha_backup_scratch {
 /// for a solver whose vectors hold values on a slice of the states (mixed observability), or any
 /// subset. y(s′) is computed once per successor state reached, so the cost is the rows' transitions
 /// plus the observations of the states they reach, not O(nnz(O_a)).
-template <Pomdp M, std::ranges::input_range Rows, class AlphaAt>
+template <Pomdp M, class Rows, class AlphaAt>
+  requires requires(const Rows& r, std::size_t i) {
+    { r.size() } -> std::convertible_to<std::size_t>;
+    { r[i] } -> std::convertible_to<state_index>;
+  }
 void backup_alpha_values(const M& m, action_index a, const Rows& rows, AlphaAt&& alpha_at, alpha_backup_scratch& w,
                          std::vector<real>& out) {
   if (w.y.size() != m.num_states()) w.y.assign(m.num_states(), 0.0), w.stamp.assign(m.num_states(), 0), w.call = 0;
@@ -73,8 +78,8 @@ void backup_alpha_values(const M& m, action_index a, const Rows& rows, AlphaAt&&
     return w.y[s2];
   };
   out.clear();
-  if constexpr (std::ranges::sized_range<const Rows>) out.reserve(std::ranges::size(rows));
-  for (state_index s : rows) out.push_back(backed_up_value(m, a, s, y_at));
+  out.reserve(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) out.push_back(backed_up_value(m, a, static_cast<state_index>(rows[i]), y_at));
 }
 
 /// α_a(s) = R(s, a) + γ Σ_s′ T(s′|s,a) Σ_o O(o|a,s′) Γ[choice[o]](s′) over every state: the formula

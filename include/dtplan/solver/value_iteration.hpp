@@ -66,6 +66,7 @@
 #include <dtplan/policy/tabular_policy.hpp>
 #include <dtplan/solver/absorption.hpp>
 #include <dtplan/solver/bellman.hpp>
+#include <dtplan/solver/detail/all_states.hpp>
 #include <dtplan/solver/mdp_solution.hpp>
 #include <dtplan/solver/policy_evaluation.hpp>
 
@@ -107,13 +108,6 @@ struct sweep_stats {
 
 /// States below which a Jacobi sweep stays on one thread: thread start-up costs more than it saves.
 inline constexpr std::size_t parallel_sweep_threshold = 50'000;
-
-/// The states 0 … n−1, indexed as a sweep indexes a component's member list.
-struct all_states {
-  std::size_t n;
-  [[nodiscard]] std::size_t size() const noexcept { return n; }
-  [[nodiscard]] state_index operator[](std::size_t i) const noexcept { return static_cast<state_index>(i); }
-};
 
 /// One Jacobi sweep over `states` (all of them, or one component's members): next[s] = (L current)(s),
 /// greedy actions into `actions`. No allocation. Compiled with OpenMP (`-fopenmp`), sweeps over many

@@ -12,6 +12,7 @@
 #include <dtplan/fwd.hpp>
 #include <dtplan/policy/alpha_vector_policy.hpp>
 #include <dtplan/policy/state_slices.hpp>
+#include <dtplan/solver/detail/all_states.hpp>
 #include <dtplan/solver/detail/chunked_vector.hpp>
 #include <dtplan/solver/point_based_backup.hpp>
 #include <dtplan/solver/sarsop/belief_tree.hpp>
@@ -20,7 +21,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <ranges>
 #include <vector>
 
 namespace dtplan::detail {
@@ -215,8 +215,7 @@ class sarsop_lower_bound {
       return slice_of[s2] == v.observed_state ? v.values[local_of[s2]] : off_slice_;
     };
     if (slice == no_slice)
-      backup_alpha_values(m_, a, std::views::iota(state_index{0}, static_cast<state_index>(m_.num_states())), alpha_at,
-                          scratch_, alpha.values);
+      backup_alpha_values(m_, a, detail::all_states{m_.num_states()}, alpha_at, scratch_, alpha.values);
     else
       backup_alpha_values(m_, a, slices_->members[slice], alpha_at, scratch_, alpha.values);
     return alpha;
