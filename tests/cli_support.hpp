@@ -56,6 +56,11 @@ inline bool prism_available() {
 }
 
 /// A path quoted for the shell.
-inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+inline std::string quoted(const std::filesystem::path& p) {
+  std::string out = "'";  // appended: GCC 12's -Wrestrict misfires on "literal" + std::string
+  out += p.string();
+  out += '\'';
+  return out;
+}
 
 }  // namespace dtplan::test

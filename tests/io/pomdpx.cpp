@@ -375,7 +375,7 @@ TEST_CASE("a factored document keeps what the file wrote: names, NumValues, keyw
   // A document composed in code is checked as a file is: a reward table with a keyword is refused.
   auto bad = doc;
   bad.rewards[0].entries[0] = {.instance = {"-"}, .values = {}, .keyword = "uniform"};
-  CHECK_THROWS_WITH_AS(flatten_pomdpx(bad, "bad"), doctest::Contains("'uniform' in a <ValueTable>"), error);
+  CHECK_THROWS_WITH_AS((void)flatten_pomdpx(bad, "bad"), doctest::Contains("'uniform' in a <ValueTable>"), error);
 }
 
 TEST_CASE("io's one file reader: a POMDPX file kept gzip-compressed reads as itself, also named without .gz") {

@@ -243,7 +243,11 @@ class config_reader {
     const json* v = find(j, key);
     if (!v) return;
     std::string list;
-    for (auto k : values) list += (list.empty() ? "" : " or ") + ("\"" + std::string(k) + "\"");
+    for (auto k : values) {  // appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string
+      list += list.empty() ? "\"" : " or \"";
+      list += k;
+      list += '"';
+    }
     if (!v->is_string() || std::find(values.begin(), values.end(), v->get<std::string>()) == values.end())
       fail(pointer + "/" + key, list, *v);
     out = v->get<std::string>();

@@ -296,7 +296,11 @@ class mdp {
   /// "c<cell>_g<grasp>_k<sample>", a name for model files.
   [[nodiscard]] std::string state_name(state_index s) const {
     const parts q = decode(s);
-    return "c" + std::to_string(q.cell) + "_g" + std::to_string(q.grasp ? 1 : 0) + "_k" + std::to_string(q.sample);
+    std::string name = "c";  // appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string
+    name += std::to_string(q.cell);
+    name += q.grasp ? "_g1_k" : "_g0_k";
+    name += std::to_string(q.sample);
+    return name;
   }
   /// "mv_<dx>_<dy>_<dz>_g<b>" with p/m for the signs, e.g. "mv_p1_m1_p1_g1".
   [[nodiscard]] std::string action_name(action_index a) const {

@@ -99,7 +99,14 @@ namespace detail {
 }
 
 inline std::string text_of(const point<3>& p) {
-  return "[" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + "]";
+  std::string text = "[";  // appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string
+  text += std::to_string(p[0]);
+  text += ", ";
+  text += std::to_string(p[1]);
+  text += ", ";
+  text += std::to_string(p[2]);
+  text += ']';
+  return text;
 }
 
 }  // namespace detail
