@@ -78,8 +78,12 @@ TEST_CASE("Figure 6 configuration files: 10,584 states and 16 actions, the stati
 }
 
 TEST_CASE("a configuration file builds the same tables as the compile-time composition") {
-  for (const auto& [file, sigma, arm] : {std::tuple{"fig6_free_s1.json", 1.0, false}, std::tuple{"fig6_arm_s3.json", 3.0, true},
-                                         std::tuple{"fig6_free_nonoise.json", 0.0, false}}) {
+  for (const auto& row : {std::tuple{"fig6_free_s1.json", 1.0, false}, std::tuple{"fig6_arm_s3.json", 3.0, true},
+                          std::tuple{"fig6_free_nonoise.json", 0.0, false}}) {
+    // Named copies, not structured bindings: CAPTURE's lambda cannot capture those with clang 14.
+    const char* const file = std::get<0>(row);
+    const double sigma = std::get<1>(row);
+    const bool arm = std::get<2>(row);
     CAPTURE(file);
     const task_config c = read_task_config(config_dir() / file);
     const sparse_mdp from_json = with_task_mdp(c, [](const auto& m) { return materialise(m); });
