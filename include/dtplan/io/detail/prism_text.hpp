@@ -121,7 +121,11 @@ class line_reader {
     return value;
   }
   static std::string describe(std::string_view f) {
-    return f.empty() ? "the end of the line" : "\"" + std::string(f.substr(0, 40)) + "\"";
+    if (f.empty()) return "the end of the line";
+    std::string out = "\"";  // appended: GCC 12's -Wrestrict misfires on "literal" + std::string
+    out += f.substr(0, 40);
+    out += '"';
+    return out;
   }
   std::string found_here() {
     skip_space();
