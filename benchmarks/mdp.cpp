@@ -155,6 +155,30 @@ double read_bandwidth(double bytes) {
   return 2.0 * sizeof(double) * static_cast<double>(len) / best;
 }
 
+// Times `sweep` in the benchmark loop and sets the counters both sweep benchmarks report: bytes per
+// second against the triad and the read bandwidth measured over as many bytes, and ms per sweep.
+template <class Sweep>
+void time_sweeps(benchmark::State& state, double bytes, std::size_t nnz, const char* label, Sweep sweep) {
+  const double triad = triad_bandwidth(bytes), read = read_bandwidth(bytes);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sweep());
+    benchmark::ClobberMemory();
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double sweep_bw = bytes * static_cast<double>(state.iterations()) / elapsed;
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes * static_cast<double>(state.iterations())));
+  state.counters["nnz"] = static_cast<double>(nnz);
+  state.counters["sweep_MB"] = bytes / 1e6;
+  state.counters["triad_GBps"] = triad / 1e9;
+  state.counters["sweep_GBps"] = sweep_bw / 1e9;
+  state.counters["bw_fraction"] = sweep_bw / triad;
+  state.counters["read_GBps"] = read / 1e9;
+  state.counters["read_fraction"] = sweep_bw / read;
+  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
+  state.SetLabel(label);
+}
+
 void bm_sweep(benchmark::State& state) {
   const int i = static_cast<int>(state.range(0));
   if (skip_large(state, i)) return;
@@ -167,26 +191,8 @@ void bm_sweep(benchmark::State& state) {
     detail::jacobi_sweep(op, v.data(), w.data(), act.data(), n);
     v.swap(w);
   }
-  const double triad = triad_bandwidth(sweep_bytes(m));
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(detail::jacobi_sweep(op, v.data(), w.data(), act.data(), n));
-    benchmark::ClobberMemory();
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double bytes = sweep_bytes(m);
-  const double sweep_bw = bytes * static_cast<double>(state.iterations()) / elapsed;
-  state.SetBytesProcessed(static_cast<std::int64_t>(bytes * static_cast<double>(state.iterations())));
-  state.counters["nnz"] = static_cast<double>(m.num_transitions());
-  state.counters["sweep_MB"] = bytes / 1e6;
-  state.counters["triad_GBps"] = triad / 1e9;
-  state.counters["sweep_GBps"] = sweep_bw / 1e9;
-  state.counters["bw_fraction"] = sweep_bw / triad;
-  const double read = read_bandwidth(bytes);
-  state.counters["read_GBps"] = read / 1e9;
-  state.counters["read_fraction"] = sweep_bw / read;
-  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
-  state.SetLabel(instances[i].name);
+  time_sweeps(state, sweep_bytes(m), m.num_transitions(), instances[i].name,
+              [&] { return detail::jacobi_sweep(op, v.data(), w.data(), act.data(), n); });
 }
 
 void bm_sweep_compact(benchmark::State& state) {
@@ -202,24 +208,8 @@ void bm_sweep_compact(benchmark::State& state) {
     v.swap(w);
   }
   const double bytes = static_cast<double>(m.memory_bytes()) + static_cast<double>(n) * (sizeof(real) * 2 + sizeof(action_index));
-  const double triad = triad_bandwidth(bytes), read = read_bandwidth(bytes);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(detail::compact_jacobi_sweep(m, gamma, 10.0, v.data(), w.data(), act.data()));
-    benchmark::ClobberMemory();
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double sweep_bw = bytes * static_cast<double>(state.iterations()) / elapsed;
-  state.SetBytesProcessed(static_cast<std::int64_t>(bytes * static_cast<double>(state.iterations())));
-  state.counters["nnz"] = static_cast<double>(m.num_transitions());
-  state.counters["sweep_MB"] = bytes / 1e6;
-  state.counters["triad_GBps"] = triad / 1e9;
-  state.counters["sweep_GBps"] = sweep_bw / 1e9;
-  state.counters["bw_fraction"] = sweep_bw / triad;
-  state.counters["read_GBps"] = read / 1e9;
-  state.counters["read_fraction"] = sweep_bw / read;
-  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
-  state.SetLabel(instances[i].name);
+  time_sweeps(state, bytes, m.num_transitions(), instances[i].name,
+              [&] { return detail::compact_jacobi_sweep(m, gamma, 10.0, v.data(), w.data(), act.data()); });
 }
 
 enum algorithm { vi, gs, mpi, topo, pi, vi_float };
