@@ -1,9 +1,11 @@
 // dtplan simulate MODEL POLICY: Monte-Carlo evaluation of an APPL .policy on a POMDP.
 //
-//   dtplan simulate MODEL.pomdp POLICY.policy [--episodes N] [--horizon H] [--seed S] [--json]
+//   dtplan simulate MODEL.pomdp POLICY.policy [--episodes N] [--horizon H] [--seed S]
+//                   [--action-rule best-vector|lookahead] [--json]
 //
-// Each episode starts from a state drawn from b0, follows the policy's action at the tracked
-// belief and sums γ^t R(s_t, a_t) (the expected immediate reward of the true state) for H steps
+// Each episode starts from a state drawn from b0, acts at the tracked belief (best-vector: the
+// action of the best vector; lookahead: one step of lookahead on the vectors' value, as pomdpsim
+// and pomdpeval act) and sums γ^t R(s_t, a_t) (the expected immediate reward of the true state) for H steps
 // (default: until γ^t < 1e-3, at most 1000; 100 when γ = 1, as pomdpsim). Prints the mean and
 // its 95% interval. Exit status 0, or 2 on bad input (a policy whose vectors do not match the model).
 #include "command.hpp"
@@ -12,6 +14,7 @@
 #include <dtplan/io/appl_policy.hpp>
 #include <dtplan/io/pomdpx.hpp>
 #include <dtplan/io/read_model.hpp>
+#include <dtplan/solver/lookahead_policy.hpp>
 #include <dtplan/solver/pomdp_evaluation.hpp>
 
 #include <nlohmann/json.hpp>
@@ -34,6 +37,7 @@ struct simulate_request {
   std::size_t episodes = 1000;
   std::size_t horizon = 0;
   std::uint64_t seed = 1;
+  std::string action_rule = "best-vector";
   bool json = false;
 };
 
@@ -54,16 +58,20 @@ int run(const simulate_request& req) {
       throw error({.message = "the policy uses action " + std::to_string(v.action),
                    .expected = "actions below " + std::to_string(m->num_actions())});
   if (req.episodes == 0) throw error({.message = "invalid --episodes", .expected = "at least 1", .found = "0"});
-  const auto r = simulate_policy(*m, policy, {.episodes = req.episodes, .horizon = req.horizon, .seed = req.seed});
+  const simulation_options options{.episodes = req.episodes, .horizon = req.horizon, .seed = req.seed};
+  const auto r = req.action_rule == "lookahead" ? simulate_policy(*m, lookahead_policy(*m, policy), options)
+                                                : simulate_policy(*m, policy, options);
   if (req.json) {
     nlohmann::json j{{"model", req.model_path}, {"policy", req.policy_path}, {"episodes", r.episodes},
                      {"horizon", r.horizon},    {"seed", req.seed},          {"mean", r.mean},
                      {"half_width", r.half_width}, {"low", r.low()},         {"high", r.high()},
-                     {"stddev", r.stddev},      {"alpha_vectors", policy.size()}};
+                     {"stddev", r.stddev},      {"alpha_vectors", policy.size()},
+                     {"action_rule", req.action_rule}};
     std::cout << j.dump(2) << '\n';
   } else {
-    std::printf("%s with %s: %zu episodes of %zu steps, seed %llu\n", req.model_path.c_str(), req.policy_path.c_str(),
-                r.episodes, r.horizon, static_cast<unsigned long long>(req.seed));
+    std::printf("%s with %s (%s): %zu episodes of %zu steps, seed %llu\n", req.model_path.c_str(),
+                req.policy_path.c_str(), req.action_rule.c_str(), r.episodes, r.horizon,
+                static_cast<unsigned long long>(req.seed));
     std::printf("mean discounted reward %.6g +- %.3g (95%%: [%.6g, %.6g])\n", r.mean, r.half_width, r.low(), r.high());
   }
   return cli::ok;
@@ -78,6 +86,10 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--episodes", req->episodes, "number of episodes (default 1000)");
        cmd->add_option("--horizon", req->horizon, "steps per episode (default: until discount^t < 1e-3)");
        cmd->add_option("--seed", req->seed, "random seed (default 1)");
+       cmd->add_option("--action-rule", req->action_rule,
+                       "best-vector (default: the action of the best vector at the belief) or lookahead (one step "
+                       "of lookahead on the vectors' value, the rule of SARSOP's pomdpsim and pomdpeval)")
+           ->check(CLI::IsMember({"best-vector", "lookahead"}));
        cmd->add_flag("--json", req->json, "print a JSON summary");
        cmd->callback([req] { dtplan::cli::set_exit_status(run(*req)); });
      }});

@@ -166,7 +166,18 @@ TEST_CASE("dtplan on a factored POMDPX: info's factored sizes, convert keeps it 
   REQUIRE(sim.status == 0);
   const auto r = nlohmann::json::parse(sim.out);
   const double lower = s["lower"], high = r["high"];
-  CHECK(high >= lower - 0.95 * 10.0 * std::pow(0.95, 100) / 0.05);
+  const double tail = 10.0 * std::pow(0.95, 100) / 0.05;  // the discounted reward beyond 100 steps
+  CHECK(high >= lower - tail);
+  // So does one step of lookahead on its vectors (pomdpsim's rule): every vector the best one at an
+  // expanded belief was backed up from is kept, so Γ is uniformly improvable where it was built.
+  // (When prunes dropped them, the lookahead earned about 19.3 against L ≈ 21.3 at 3 s.)
+  const auto look = run("simulate " + quoted(copy) + " " + quoted(policy) +
+                        " --episodes 500 --horizon 100 --action-rule lookahead --json");
+  REQUIRE(look.status == 0);
+  const auto lj = nlohmann::json::parse(look.out);
+  CHECK(lj["action_rule"] == "lookahead");
+  CHECK(lj["high"].get<double>() >= lower - tail);
+  CHECK(run("simulate " + quoted(copy) + " " + quoted(policy) + " --action-rule greedy").status == 2);
   // policy-graph takes the MOMDP policy onto the flat model too.
   const auto graph = run("policy-graph " + quoted(copy) + " " + quoted(policy) + " --depth 2 --json");
   REQUIRE(graph.status == 0);
@@ -194,10 +205,14 @@ TEST_CASE("SARSOP reads what dtplan writes of a factored POMDPX: the document (p
   const double lower = nlohmann::json::parse(solved.out)["lower"];
   // pomdpsim reads dtplan's MOMDP policy beside the written file; the policy earns about its lower bound.
   const std::string out = dtplan::test::shell_output(quoted(pomdpsim) + " " + quoted(copy) + " --policy-file " +
-                                                     quoted(policy) + " --simLen 100 --simNum 100 --srand 1");
+                                                     quoted(policy) + " --simLen 100 --simNum 500 --srand 1");
   MESSAGE(out.substr(out.size() > 400 ? out.size() - 400 : 0));
-  const auto at = out.find("100             ");
+  // The last table row: "500   MEAN   (LOW, HIGH)", pomdpsim's 95 % interval.
+  const auto at = out.rfind("500 ");
   REQUIRE(at != std::string::npos);
-  const double mean = std::stod(out.substr(at + 16));
-  CHECK(mean > lower - 3.0);  // 100 runs: about ±1.2 at 95 %
+  const auto open = out.find('(', at), comma = out.find(',', open);
+  REQUIRE(comma != std::string::npos);
+  const double mean = std::stod(out.substr(at + 4)), high = std::stod(out.substr(comma + 1));
+  CAPTURE(mean);
+  CHECK(high >= lower - 10.0 * std::pow(0.95, 100) / 0.05);
 }

@@ -188,9 +188,18 @@ class sarsop_engine {
       }
       trial(u - l, clock);
       ++trials_;
-      lower_->prune_if_grown(*tree_, root_);
-      if (upper_.num_points() >= upper_prune_at_) {
+      // A prune that would not end before the time limit is put off: it gains a run near its end
+      // nothing, and the sawtooth one (quadratic in the points) took seconds on TagAvoid.
+      const double now = clock.seconds();
+      if (lower_->grown() && lower_prune_.fits(now, static_cast<double>(tree_->size()), stop.seconds)) {
+        lower_->prune(*tree_, root_);
+        lower_prune_.record(clock.seconds() - now, static_cast<double>(tree_->size()));
+      }
+      const auto points = static_cast<double>(upper_.num_points());
+      if (upper_.num_points() >= upper_prune_at_ && upper_prune_.fits(now, points * points, stop.seconds)) {
+        const double start = clock.seconds();
         upper_.prune();
+        upper_prune_.record(clock.seconds() - start, points * points);
         upper_prune_at_ = std::max<std::size_t>(256, 2 * upper_.num_points());
       }
     }
@@ -389,6 +398,13 @@ class sarsop_engine {
   sawtooth_bound upper_;
   chunked_vector<upper_cache> upper_cache_;  ///< per tree node
   std::uint32_t root_ = 0;
+  /// The last prune's seconds per unit of what it scans, to tell whether the next ends in time.
+  struct prune_cost {
+    double seconds_per_unit = 0.0;
+    [[nodiscard]] bool fits(double now, double units, double limit) const { return now + seconds_per_unit * units < limit; }
+    void record(double seconds, double units) { seconds_per_unit = units > 0.0 ? seconds / units : 0.0; }
+  };
+  prune_cost lower_prune_, upper_prune_;
   std::size_t trials_ = 0, backups_ = 0, upper_prune_at_ = 0;
   std::vector<std::uint32_t> path_;
   std::vector<real> qu_;

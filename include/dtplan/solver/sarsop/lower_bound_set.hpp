@@ -35,7 +35,7 @@ class sarsop_lower_bound {
   /// \param delta, prune_growth as in `sarsop`.
   sarsop_lower_bound(const M& m, std::vector<alpha_vector> initial, std::shared_ptr<const state_slices> slices,
                      real delta, real prune_growth)
-      : m_(m), alphas_(std::move(initial)), slices_(std::move(slices)), delta_(delta), prune_growth_(prune_growth),
+      : m_(m), alphas_(std::move(initial)), successors_(alphas_.size()), slices_(std::move(slices)), delta_(delta), prune_growth_(prune_growth),
         alpha_for_obs_(m.num_observations()) {
     if (slices_) {
       off_slice_ = worst_plan_value(m_);
@@ -45,7 +45,10 @@ class sarsop_lower_bound {
     prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * prune_growth_));
   }
 
+  /// The vectors held: those L(b) scans, and the continuations kept for the policy (`keep_continuations`).
   [[nodiscard]] std::size_t size() const noexcept { return alphas_.size(); }
+  /// Of `size()`, the vectors kept only as continuations of others' plans.
+  [[nodiscard]] std::size_t continuations() const noexcept { return continuations_; }
 
   /// L(b) at a node. New vectors are only appended between prunes, so a cached value folds in the
   /// ones added since it was computed.
@@ -100,13 +103,15 @@ class sarsop_lower_bound {
       alpha_for_obs_[c.observation] = cache_of(t, c.node).best_alpha;
     }
     alphas_.push_back(sliced() ? backup_over_slice(a, t.slice(id)) : backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_));
+    std::vector<std::uint32_t> successors(alpha_for_obs_.begin(), alpha_for_obs_.end());
+    std::sort(successors.begin(), successors.end());
+    successors.erase(std::unique(successors.begin(), successors.end()), successors.end());
+    successors_.push_back(std::move(successors));
     file_alpha(static_cast<std::uint32_t>(alphas_.size() - 1));
   }
 
-  /// Prunes once Γ has grown by `prune_growth` since the last prune.
-  void prune_if_grown(tree& t, std::uint32_t root) {
-    if (alphas_.size() >= prune_at_) prune(t, root);
-  }
+  /// Whether the vectors scanned have grown by `prune_growth` since the last prune.
+  [[nodiscard]] bool grown() const noexcept { return alphas_.size() - continuations_ >= prune_at_; }
 
   /// Keeps the vectors that are best at some expanded belief (and the root's) or, as last computed,
   /// at a child under its best lower-bound action, and with δ > 0 those
@@ -154,15 +159,32 @@ class sarsop_lower_bound {
         if (margin < 0.5 * delta_ * (dmax - dmin)) used[j] = 1;
       }
     }
-    std::vector<alpha_vector> kept;
-    for (std::size_t j = 0; j < k; ++j)
-      if (used[j]) kept.push_back(std::move(alphas_[j]));
-    alphas_ = std::move(kept);
+    // The vectors the used ones were backed up from, and theirs, stay as continuations (see
+    // `continuations`); only the used ones are scanned from now on.
+    std::vector<unsigned char> kept = used;
+    keep_continuations(kept);
+    std::vector<std::uint32_t> renumbered(k, no_alpha);
+    std::vector<alpha_vector> kept_alphas;
+    std::vector<std::vector<std::uint32_t>> kept_successors;
+    std::vector<unsigned char> scanned;
+    for (std::size_t j = 0; j < k; ++j) {
+      if (!kept[j]) continue;
+      renumbered[j] = static_cast<std::uint32_t>(kept_alphas.size());
+      kept_alphas.push_back(std::move(alphas_[j]));
+      kept_successors.push_back(std::move(successors_[j]));
+      scanned.push_back(used[j]);
+    }
+    for (auto& list : kept_successors)
+      for (auto& j : list) j = renumbered[j];
+    alphas_ = std::move(kept_alphas);
+    successors_ = std::move(kept_successors);
     global_alphas_.clear();
     for (auto& list : slice_alphas_) list.clear();
-    for (std::uint32_t j = 0; j < alphas_.size(); ++j) file_alpha(j);
+    for (std::uint32_t j = 0; j < alphas_.size(); ++j)
+      if (scanned[j]) file_alpha(j);
+    continuations_ = alphas_.size() - static_cast<std::size_t>(std::count(scanned.begin(), scanned.end(), 1));
     ++epoch_;
-    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>(alphas_.size() * prune_growth_));
+    prune_at_ = std::max<std::size_t>(64, static_cast<std::size_t>((alphas_.size() - continuations_) * prune_growth_));
   }
 
   [[nodiscard]] std::size_t num_slices() const noexcept { return slices_ ? slices_->num_slices() : 1; }
@@ -174,6 +196,7 @@ class sarsop_lower_bound {
 
  private:
   static constexpr std::uint32_t no_action = ~std::uint32_t{0};
+  static constexpr std::uint32_t no_alpha = ~std::uint32_t{0};
   static constexpr std::uint32_t no_epoch = ~std::uint32_t{0};
   struct cache {
     real lower;         ///< L(b) over the vectors scanned in this epoch
@@ -192,6 +215,26 @@ class sarsop_lower_bound {
   }
 
   [[nodiscard]] bool sliced() const noexcept { return slices_ != nullptr; }
+
+  /// Adds to `kept` every vector a kept one was backed up from, and theirs. A vector is the value of
+  /// a plan (its action, then per observation the plan of the vector it combined); with those kept,
+  /// Γ is closed under it, so every α ∈ Γ has α·b ≤ R(b, a) + γ Σ_o P(o|b, a) L(b_o) at every b:
+  /// L is uniformly improvable, and both following the best vector's action and the one-step
+  /// lookahead on L (APPL's simulators' rule) earn at least L(b0). Pruning them instead lost
+  /// RockSample_7_8's plans their continuations: after 300 trials both rules earned about 18.9
+  /// against L = 21.2. Continuations are not scanned for L(b) during the solve, so they cost memory,
+  /// not time.
+  void keep_continuations(std::vector<unsigned char>& kept) const {
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t j = 0; j < kept.size(); ++j)
+      if (kept[j]) stack.push_back(j);
+    while (!stack.empty()) {
+      const std::uint32_t j = stack.back();
+      stack.pop_back();
+      for (const std::uint32_t r : successors_[j])
+        if (!kept[r]) kept[r] = 1, stack.push_back(r);
+    }
+  }
 
   /// Lists vector k under its slice (or as over every state).
   void file_alpha(std::uint32_t k) {
@@ -223,6 +266,7 @@ class sarsop_lower_bound {
 
   const M& m_;
   std::vector<alpha_vector> alphas_;
+  std::vector<std::vector<std::uint32_t>> successors_;  ///< per vector, the vectors its backup combined
   std::shared_ptr<const state_slices> slices_;  ///< null: vectors over every state
   real off_slice_ = 0.0;                        ///< a vector's worth off its slice: min R / (1 − γ)
   real delta_, prune_growth_;
@@ -231,6 +275,7 @@ class sarsop_lower_bound {
   chunked_vector<cache> caches_;                          ///< per tree node
   std::uint32_t epoch_ = 0;                               ///< counts prunes: cached values older are stale
   std::size_t prune_at_ = 0;
+  std::size_t continuations_ = 0;  ///< vectors kept for the plans of others, not scanned
   std::vector<std::uint32_t> alpha_for_obs_;
   std::vector<real> w_;
   alpha_backup_scratch scratch_;
