@@ -40,6 +40,30 @@ inline void solve_one_state(const fixpoint_system& m, std::size_t i, std::vector
   }
 }
 
+/// What one sweep saw: the largest upper − lower after it, and whether any bound moved.
+struct interval_sweep_stats {
+  real width = 0.0;
+  bool moved = false;
+};
+
+/// One Gauss–Seidel sweep of rows [first, last): both vectors in place. They stay sound bounds (a
+/// monotone operator from sound starts).
+inline interval_sweep_stats interval_sweep(const fixpoint_system& m, std::size_t first, std::size_t last, real* lo,
+                                           real* hi) {
+  interval_sweep_stats st;
+  for (std::size_t i = first; i < last; ++i) {
+    real l = m.b[i], h = m.b[i];
+    for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
+      l += m.values[e] * lo[m.columns[e]];
+      h += m.values[e] * hi[m.columns[e]];
+    }
+    if (l > lo[i]) lo[i] = l, st.moved = true;
+    if (h < hi[i]) hi[i] = h, st.moved = true;
+    st.width = std::max(st.width, hi[i] - lo[i]);
+  }
+  return st;
+}
+
 /// Interval iteration on rows [first, last) of a probability system (see the file comment).
 inline component_outcome interval_iteration(const fixpoint_system& m, std::size_t first, std::size_t last,
                                             const engine_settings& settings, std::vector<real>& lo,
@@ -52,23 +76,11 @@ inline component_outcome interval_iteration(const fixpoint_system& m, std::size_
       out.status = check_status::iteration_limit;
       return out;
     }
-    real width = 0.0;
-    bool moved = false;
-    for (std::size_t i = first; i < last; ++i) {
-      real l = m.b[i], h = m.b[i];
-      for (std::size_t e = m.offsets[i]; e < m.offsets[i + 1]; ++e) {
-        l += m.values[e] * lo[m.columns[e]];
-        h += m.values[e] * hi[m.columns[e]];
-      }
-      // Gauss–Seidel in place; both sequences stay sound bounds (monotone operator, sound start).
-      if (l > lo[i]) lo[i] = l, moved = true;
-      if (h < hi[i]) hi[i] = h, moved = true;
-      width = std::max(width, hi[i] - lo[i]);
-    }
+    const interval_sweep_stats st = interval_sweep(m, first, last, lo.data(), hi.data());
     ++out.iterations;
-    if (width <= target) return out;
+    if (st.width <= target) return out;
     // Both sequences stuck in floating point (a precision near rounding): more sweeps change nothing.
-    if (!moved) {
+    if (!st.moved) {
       out.status = check_status::iteration_limit;
       return out;
     }
