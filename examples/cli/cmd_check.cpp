@@ -4,7 +4,8 @@
 //   dtplan check MODEL.tra MODEL.lab 'PROPERTY' [--srew R.srew]... [--trew R.trew]... [--sta M.sta]
 //   dtplan check MODEL.drn 'PROPERTY'
 //   dtplan check --model M.mdp --policy P.csv 'PROPERTY' [--label NAME=S1,S2,...]... [--lab M.lab]
-//   common: [--precision E] [--min-precision E] [--exact] [--json] [--values OUT.csv] [--export BASE]
+//   common: [--precision E] [--min-precision E] [--exact] [--storage double|float] [--json] [--values OUT.csv]
+//           [--export BASE]
 //
 // The answer is given at the initial state (or distribution) with a sound error bound:
 // |value − exact| <= error_bound. Exit status: 0 when a P~p (or any Boolean) property holds in
@@ -55,7 +56,7 @@ using namespace dtplan;
 struct check_request {
   std::vector<std::string> positional;
   std::vector<std::string> srew, trew, labels;
-  std::string sta, model, policy, lab, values, export_base;
+  std::string sta, model, policy, lab, values, export_base, storage;
   std::optional<double> precision, min_precision;
   bool exact = false, json = false;
 };
@@ -180,6 +181,7 @@ int report(const check_request& req, const D& chain, const pctl::property& prope
                      {"status", to_string(r.status)},
                      {"iterations", r.iterations},
                      {"method", options.method == solution_method::sparse_lu ? "sparse_lu" : "interval_iteration"},
+                     {"storage", to_string(options.storage)},
                      {"precision", options.precision}};
     launcher.add_keys(j);
     if (std::isinf(r.value)) j["infinite"] = true;
@@ -246,6 +248,15 @@ int run(const check_request& req) {
     throw error({.message = "invalid --min-precision", .expected = "a positive number"});
   options.min_precision = std::min(options.min_precision, options.precision);
   if (req.exact) options.method = solution_method::sparse_lu;
+  const std::string storage = req.storage.empty() ? "double" : req.storage;
+  if (storage != "double" && storage != "float")
+    throw error({.message = "invalid --storage", .expected = "double or float", .found = storage});
+  if (storage == "float") {
+    if (req.exact)
+      throw error({.message = "--storage float is interval iteration's", .found = "--exact",
+                   .hint = "sparse LU factorises the chain as read; drop --exact or --storage float"});
+    options.storage = storage_precision::float_precision;
+  }
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
@@ -329,6 +340,10 @@ const bool registered = dtplan::cli::register_command(
        cmd->add_option("--min-precision", req->min_precision,
                        "refine an undecided P~p down to this precision (default 1e-15; = --precision: no refinement)");
        cmd->add_flag("--exact", req->exact, "solve with sparse LU (small models), with a certified bound");
+       cmd->add_option("--storage", req->storage,
+                       "interval iteration: double (default), or float: sweep a copy with float probabilities rounded "
+                       "down and 32-bit offsets (8 bytes per non-zero); the bounds still hold for the chain as read, "
+                       "rounding included (status iteration_limit when it keeps them from closing)");
        cmd->add_option("--values", req->values, "write state,value,lower,upper rows");
        cmd->add_option("--export", req->export_base, "write BASE.tra/.lab/.pm/.drn (and .srew) for PRISM and Storm");
        cmd->add_flag("--json", req->json, "print a JSON summary");

@@ -90,6 +90,7 @@ class mpi_run {
       try {
         distributed::detail::require_supported(property);
         if (options.method == solution_method::sparse_lu) why = "--exact";
+        if (options.storage == storage_precision::float_precision) why = "--storage float";
       } catch (const distributed::unsupported_property& e) {
         why = e.what();
       }

@@ -97,6 +97,9 @@ class block_checker {
     if (options.method == solution_method::sparse_lu)
       throw unsupported_property({.message = "the distributed checker has no sparse LU (--exact)",
                                   .hint = "run it with one process"});
+    if (options.storage == storage_precision::float_precision)
+      throw unsupported_property({.message = "the distributed checker has no float storage (--storage float)",
+                                  .hint = "run it with one process"});
   }
 
   check_result run(const pctl::property& property) {

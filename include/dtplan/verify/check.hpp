@@ -13,7 +13,9 @@
 ///    sinks first;
 /// 3. an engine solves it: `solution_method::interval_iteration` (engine/interval_iteration.hpp: exact
 ///    on one-state components, so acyclic chains are solved exactly; interval iteration elsewhere) or
-///    `solution_method::sparse_lu` (engine/sparse_lu.hpp: LU with a certified error bound).
+///    `solution_method::sparse_lu` (engine/sparse_lu.hpp: LU with a certified error bound). With
+///    `storage_precision::float_precision`, interval iteration sweeps a float copy of the system, its
+///    rounding folded into the bounds (engine/compact_interval_iteration.hpp).
 ///
 /// Expected reward to reach ψ (`R[ F ψ ]`): infinite where P(F ψ) < 1; on the rest, x = r + A x, solved
 /// as above (non-trivial components by sound value iteration, engine/sound_value_iteration.hpp).
@@ -37,6 +39,7 @@
 #include <dtplan/verify/detail/checker_common.hpp>
 #include <dtplan/verify/dtmc_graph.hpp>
 #include <dtplan/verify/engine/bounded_steps.hpp>
+#include <dtplan/verify/engine/compact_interval_iteration.hpp>
 #include <dtplan/verify/engine/fixpoint_system.hpp>
 #include <dtplan/verify/engine/interval_iteration.hpp>
 #include <dtplan/verify/engine/sparse_lu.hpp>
@@ -70,6 +73,10 @@ class checker {
   checker(const D& dtmc, const verify_options& options)
       : dtmc_(dtmc), view_(dtmc), options_(options), n_(dtmc.num_states()), precision_(options.precision) {
     if (!(options.precision > 0.0)) throw error({.message = "the precision must be positive", .found = number_text(options.precision)});
+    if (options.method == solution_method::sparse_lu && options.storage == storage_precision::float_precision)
+      throw error({.message = "float storage is interval iteration's; sparse LU factorises the chain as read",
+                   .found = "method sparse_lu with storage float",
+                   .hint = "use storage_precision::double_precision with sparse_lu"});
   }
 
   check_result run(const pctl::property& property) {
@@ -351,7 +358,10 @@ class checker {
     engine::interval_solution x;
     switch (options_.method) {
       case solution_method::sparse_lu: x = engine::sparse_lu(m, settings); break;
-      case solution_method::interval_iteration: x = engine::interval_iteration(m, settings); break;
+      case solution_method::interval_iteration:
+        x = options_.storage == storage_precision::float_precision ? engine::compact_interval_iteration(m, settings)
+                                                                   : engine::interval_iteration(m, settings);
+        break;
     }
     note(x.status);
     iterations_ += x.iterations;

@@ -19,6 +19,20 @@ enum class solution_method {
   sparse_lu,           ///< Eigen SparseLU on the maybe states, with a certified error bound (small models)
 };
 
+/// How interval iteration stores the matrix it sweeps. `float_precision`: a copy with `float` entries rounded
+/// down and 32-bit offsets (8 bytes per non-zero instead of 12), whose rounding is folded into the bounds,
+/// so they hold for the chain as read (engine/compact_interval_iteration.hpp); when that rounding keeps the
+/// bounds from closing to the precision, the status is `iteration_limit`. Probability systems only:
+/// expected rewards are solved in `double` either way.
+enum class storage_precision {
+  double_precision,  ///< the chain's own `double` probabilities (default)
+  float_precision,   ///< a compact copy for the sweeps (bandwidth-bound chains)
+};
+
+[[nodiscard]] inline const char* to_string(storage_precision s) {
+  return s == storage_precision::float_precision ? "float" : "double";
+}
+
 /// One reward structure: per-state rewards and, optionally, per-transition rewards
 /// aligned with the chain's CSR non-zeros (a `TabularDtmc` is then required).
 struct reward_structure {
@@ -31,6 +45,8 @@ struct verify_options {
   real precision = 1e-6;                 ///< bound on |reported − exact| at every state (absolute)
   solution_method method = solution_method::interval_iteration;
   std::size_t max_iterations = 10'000'000;  ///< per component; reaching it sets status iteration_limit
+  /// The matrix interval iteration sweeps (not with `sparse_lu`, which is refused with `float_precision`).
+  storage_precision storage = storage_precision::double_precision;
   /// A bound p of `P~p` / `R~r` inside a state's [lower, upper] (undecided): the quantity is solved
   /// again with the precision divided by 1000, down to `min_precision`; states still undecided then
   /// are reported (`check_result::undecided`). Set equal to `precision` to turn refinement off.
