@@ -4,15 +4,25 @@
 //
 // Counters: value and error_bound (dtplan's guaranteed bound), prism_s (PRISM's time for the
 // same work on a machine of this kind) and speedup = prism_s / dtplan's mean time.
+//
+// dtmc_sweep/{double,float}: one interval iteration sweep (lower and upper vectors, Gauss–Seidel) of a
+// generated 10⁶-state system with 8 successors per state, far larger than the cache, over the double
+// system and over its compact copy (float entries rounded down, 32-bit offsets;
+// engine/compact_interval_iteration.hpp); bytes_per_second counts the matrix streamed and the two vectors.
+// dtmc_solve/{double,float}: the whole engine on the same system to precision 1e-6.
 #include <dtplan/io/prism.hpp>
 #include <dtplan/model/sparse_mdp.hpp>
 #include <dtplan/policy/tabular_policy.hpp>
 #include <dtplan/verify.hpp>
+#include <dtplan/verify/engine/compact_fixpoint_system.hpp>
+#include <dtplan/verify/engine/compact_interval_iteration.hpp>
+#include <dtplan/verify/engine/interval_iteration.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -200,6 +210,103 @@ void paper_sized_dtmc(benchmark::State& state) {
   // No ratio to the paper's 2,294 s: that is PRISM's symbolic build of the authors' module, not this work.
 }
 
+// ---- interval iteration sweeps on a system larger than the cache: double against float storage ----
+
+// x = A·x + b on n states, one strongly connected component: each row has 7 successors within ±64 of
+// it (the locality of a grid model's neighbours) and one anywhere, weights drawn at random (almost never
+// float numbers) scaled to 0.98, b = 0.01 (the target) and 0.01 lost (a prob0 state): P ≈ 1/2.
+engine::fixpoint_system large_system(state_index n) {
+  constexpr int successors = 8;
+  std::uint64_t seed = 2026;
+  auto next = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return seed >> 11;
+  };
+  engine::fixpoint_system m;
+  m.global.resize(n);
+  for (state_index s = 0; s < n; ++s) m.global[s] = s;
+  m.components = {0, n};
+  m.b.assign(n, 0.01);
+  m.offsets.reserve(std::size_t{n} + 1);
+  m.columns.reserve(std::size_t{n} * successors);
+  m.values.reserve(std::size_t{n} * successors);
+  for (state_index s = 0; s < n; ++s) {
+    real w[successors], sum = 0.0;
+    for (real& x : w) sum += x = 1.0 + static_cast<real>(next() % 1000);
+    for (int k = 0; k < successors; ++k) {
+      const auto near = static_cast<std::int64_t>(s) + static_cast<std::int64_t>(next() % 129) - 64;
+      const state_index t = k == 0 ? static_cast<state_index>(next() % n)
+                                   : static_cast<state_index>((near + static_cast<std::int64_t>(n)) % n);
+      m.columns.push_back(t);
+      m.values.push_back(0.98 * w[k] / sum);
+    }
+    m.offsets.push_back(m.columns.size());
+  }
+  return m;
+}
+
+constexpr state_index large_states = 1'000'000;
+
+const engine::fixpoint_system& large() {
+  static const engine::fixpoint_system m = large_system(large_states);
+  return m;
+}
+
+// Per sweep: the sweep's own loop (engine::interval_sweep, compact_interval_sweep), warm vectors.
+template <class Sweep>
+void time_interval_sweeps(benchmark::State& state, double bytes, Sweep sweep) {
+  engine::interval_sweep_stats st;
+  const auto t0 = clock_type::now();
+  for (auto _ : state) {
+    st = sweep();
+    benchmark::DoNotOptimize(st);
+    benchmark::ClobberMemory();
+  }
+  const double elapsed = std::chrono::duration<double>(clock_type::now() - t0).count();
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes * static_cast<double>(state.iterations())));
+  state.counters["states"] = large_states;
+  state.counters["nnz"] = static_cast<double>(large().values.size());
+  state.counters["sweep_MB"] = bytes / 1e6;
+  state.counters["ms_per_sweep"] = 1e3 * elapsed / static_cast<double>(state.iterations());
+  state.counters["width"] = st.width;
+}
+
+void dtmc_sweep_double(benchmark::State& state) {
+  const engine::fixpoint_system& m = large();
+  std::vector<real> lo(m.size(), 0.0), hi(m.size(), 1.0);
+  for (int k = 0; k < 3; ++k) (void)engine::interval_sweep(m, 0, m.size(), lo.data(), hi.data());
+  const double bytes = static_cast<double>(m.offsets.size() * sizeof(std::size_t) + m.columns.size() * sizeof(state_index) +
+                                           m.values.size() * sizeof(real) + m.b.size() * sizeof(real) +
+                                           2 * m.size() * sizeof(real));
+  time_interval_sweeps(state, bytes, [&] { return engine::interval_sweep(m, 0, m.size(), lo.data(), hi.data()); });
+}
+
+void dtmc_sweep_float(benchmark::State& state) {
+  const engine::fixpoint_system& m = large();
+  const engine::compact_fixpoint_system<> c(m);
+  std::vector<real> lo(m.size(), 0.0), hi(m.size(), 1.0);
+  for (int k = 0; k < 3; ++k) (void)engine::compact_interval_sweep(c, 0, c.size(), lo.data(), hi.data());
+  const double bytes = static_cast<double>(c.memory_bytes() + 2 * c.size() * sizeof(real));
+  time_interval_sweeps(state, bytes, [&] { return engine::compact_interval_sweep(c, 0, c.size(), lo.data(), hi.data()); });
+}
+
+// The whole engine to precision 1e-6 (the float copy made inside, as the checker makes it).
+void dtmc_solve(benchmark::State& state, bool compact) {
+  const engine::fixpoint_system& m = large();
+  const engine::engine_settings settings{.precision = 1e-6};
+  engine::interval_solution x;
+  for (auto _ : state) {
+    x = compact ? engine::compact_interval_iteration(m, settings) : engine::interval_iteration(m, settings);
+    benchmark::DoNotOptimize(x.lo.data());
+  }
+  real width = 0.0;
+  for (std::size_t i = 0; i < x.lo.size(); ++i) width = std::max(width, x.hi[i] - x.lo[i]);
+  state.counters["sweeps"] = static_cast<double>(x.iterations);
+  state.counters["converged"] = x.status == check_status::converged;
+  state.counters["width"] = width;
+  state.counters["lo_0"] = x.lo[0];
+}
+
 const bool registered = [] {
   for (const dtmc_case& c : cases) {
     const bool big = std::string(c.name) == "nand_40_1" || std::string(c.name) == "herman13";
@@ -218,6 +325,10 @@ const bool registered = [] {
   }
   benchmark::RegisterBenchmark("paper_sized_dtmc/induce_and_check_140_states", paper_sized_dtmc)
       ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("dtmc_sweep/double", dtmc_sweep_double)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("dtmc_sweep/float", dtmc_sweep_float)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("dtmc_solve/double", dtmc_solve, false)->Unit(benchmark::kMillisecond)->Iterations(1);
+  benchmark::RegisterBenchmark("dtmc_solve/float", dtmc_solve, true)->Unit(benchmark::kMillisecond)->Iterations(1);
   return true;
 }();
 
