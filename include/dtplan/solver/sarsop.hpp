@@ -212,6 +212,11 @@ class sarsop_engine {
     out.beliefs = tree_->num_expanded();
     out.upper_points = upper_.num_points();
     out.slices = lower_->num_slices();
+    // Γ's continuations get their values back in take_policy: free the tree and the sawtooth points
+    // first, so that the run's peak memory is not their sum.
+    tree_.reset();
+    upper_ = sawtooth_bound{};
+    upper_cache_ = chunked_vector<upper_cache>{};
     out.policy = lower_->take_policy();
     return out;
   }

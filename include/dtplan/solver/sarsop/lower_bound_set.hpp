@@ -27,6 +27,14 @@ namespace dtplan::detail {
 
 template <TabularPomdp M>
 class sarsop_lower_bound {
+  static constexpr std::uint32_t no_alpha = ~std::uint32_t{0};
+  /// A backed-up vector's plan: its action, then per observation the plan of the vector it combined
+  /// (`children`, the observations the belief it was backed up at could see; `fallback` the others).
+  struct plan {
+    std::uint32_t fallback = no_alpha;  ///< no_alpha: an initial vector, which has no plan to rebuild it from
+    std::vector<std::pair<observation_index, std::uint32_t>> children;
+  };
+
  public:
   using tree = sarsop_belief_tree<M>;
 
@@ -35,7 +43,7 @@ class sarsop_lower_bound {
   /// \param delta, prune_growth as in `sarsop`.
   sarsop_lower_bound(const M& m, std::vector<alpha_vector> initial, std::shared_ptr<const state_slices> slices,
                      real delta, real prune_growth)
-      : m_(m), alphas_(std::move(initial)), successors_(alphas_.size()), slices_(std::move(slices)), delta_(delta), prune_growth_(prune_growth),
+      : m_(m), alphas_(std::move(initial)), plans_(alphas_.size()), slices_(std::move(slices)), delta_(delta), prune_growth_(prune_growth),
         alpha_for_obs_(m.num_observations()) {
     if (slices_) {
       off_slice_ = worst_plan_value(m_);
@@ -97,16 +105,13 @@ class sarsop_lower_bound {
   void add_backup(tree& t, std::uint32_t id, std::size_t best_a) {
     const auto a = static_cast<action_index>(best_a);
     const cache& here = cache_of(t, id);
-    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), sliced() ? here.best_global : here.best_alpha);
+    plan p{.fallback = sliced() ? here.best_global : here.best_alpha, .children = {}};
     for (const auto& c : t.children(id, a)) {
       (void)value(t, c.node);
-      alpha_for_obs_[c.observation] = cache_of(t, c.node).best_alpha;
+      p.children.push_back({c.observation, cache_of(t, c.node).best_alpha});
     }
-    alphas_.push_back(sliced() ? backup_over_slice(a, t.slice(id)) : backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_));
-    std::vector<std::uint32_t> successors(alpha_for_obs_.begin(), alpha_for_obs_.end());
-    std::sort(successors.begin(), successors.end());
-    successors.erase(std::unique(successors.begin(), successors.end()), successors.end());
-    successors_.push_back(std::move(successors));
+    alphas_.push_back(backup(a, t.slice(id), p));
+    plans_.push_back(std::move(p));
     file_alpha(static_cast<std::uint32_t>(alphas_.size() - 1));
   }
 
@@ -125,6 +130,7 @@ class sarsop_lower_bound {
     if (delta_ > 0.0) {
       hi.resize(k), lo.resize(k);
       for (std::size_t j = 0; j < k; ++j) {
+        if (alphas_[j].values.empty()) continue;  // a continuation, never scanned again
         const auto [mn, mx] = std::minmax_element(alphas_[j].values.begin(), alphas_[j].values.end());
         lo[j] = *mn, hi[j] = *mx;
       }
@@ -147,7 +153,7 @@ class sarsop_lower_bound {
       const sparse_row_view b = t.belief_of(id);
       const auto& vb = alphas_[best].values;
       for (std::size_t j = 0; j < k; ++j) {
-        if (used[j] || alphas_[j].observed_state != alphas_[best].observed_state) continue;
+        if (used[j] || alphas_[j].values.empty() || alphas_[j].observed_state != alphas_[best].observed_state) continue;
         const real margin = l - alphas_[j].dot(b);
         if (margin >= 0.5 * delta_ * ((hi[best] - lo[best]) + (hi[j] - lo[j]))) continue;
         const auto& vj = alphas_[j].values;
@@ -165,19 +171,24 @@ class sarsop_lower_bound {
     keep_continuations(kept);
     std::vector<std::uint32_t> renumbered(k, no_alpha);
     std::vector<alpha_vector> kept_alphas;
-    std::vector<std::vector<std::uint32_t>> kept_successors;
+    std::vector<plan> kept_plans;
     std::vector<unsigned char> scanned;
     for (std::size_t j = 0; j < k; ++j) {
       if (!kept[j]) continue;
       renumbered[j] = static_cast<std::uint32_t>(kept_alphas.size());
       kept_alphas.push_back(std::move(alphas_[j]));
-      kept_successors.push_back(std::move(successors_[j]));
+      kept_plans.push_back(std::move(plans_[j]));
       scanned.push_back(used[j]);
+      // A continuation with a plan is rebuilt from it when the policy is taken: only the plan stays.
+      if (!used[j] && kept_plans.back().fallback != no_alpha) kept_alphas.back().values = std::vector<real>{};
     }
-    for (auto& list : kept_successors)
-      for (auto& j : list) j = renumbered[j];
+    for (auto& p : kept_plans) {
+      if (p.fallback == no_alpha) continue;
+      p.fallback = renumbered[p.fallback];
+      for (auto& c : p.children) c.second = renumbered[c.second];
+    }
     alphas_ = std::move(kept_alphas);
-    successors_ = std::move(kept_successors);
+    plans_ = std::move(kept_plans);
     global_alphas_.clear();
     for (auto& list : slice_alphas_) list.clear();
     for (std::uint32_t j = 0; j < alphas_.size(); ++j)
@@ -189,14 +200,18 @@ class sarsop_lower_bound {
 
   [[nodiscard]] std::size_t num_slices() const noexcept { return slices_ ? slices_->num_slices() : 1; }
 
-  /// Γ as a policy (over slices when there are slices). Leaves the set empty.
+  /// Γ as a policy (over slices when there are slices). Leaves the set empty and the node caches freed.
   [[nodiscard]] alpha_vector_policy take_policy() {
+    caches_ = chunked_vector<cache>{};
+    // Plans only refer to older vectors, so one pass in order rebuilds every continuation.
+    for (std::size_t j = 0; j < alphas_.size(); ++j)
+      if (alphas_[j].values.empty())
+        alphas_[j] = backup(alphas_[j].action, alphas_[j].observed_state == no_observed_state ? no_slice : alphas_[j].observed_state, plans_[j]);
     return slices_ ? alpha_vector_policy(std::move(alphas_), slices_, off_slice_) : alpha_vector_policy(std::move(alphas_));
   }
 
  private:
   static constexpr std::uint32_t no_action = ~std::uint32_t{0};
-  static constexpr std::uint32_t no_alpha = ~std::uint32_t{0};
   static constexpr std::uint32_t no_epoch = ~std::uint32_t{0};
   struct cache {
     real lower;         ///< L(b) over the vectors scanned in this epoch
@@ -222,8 +237,8 @@ class sarsop_lower_bound {
   /// L is uniformly improvable, and both following the best vector's action and the one-step
   /// lookahead on L (APPL's simulators' rule) earn at least L(b0). Pruning them instead lost
   /// RockSample_7_8's plans their continuations: after 300 trials both rules earned about 18.9
-  /// against L = 21.2. Continuations are not scanned for L(b) during the solve, so they cost memory,
-  /// not time.
+  /// against L = 21.2. Continuations are not scanned for L(b) during the solve, and hold only their
+  /// plan (a few indices) until `take_policy` rebuilds their values: they cost little memory and no time.
   void keep_continuations(std::vector<unsigned char>& kept) const {
     std::vector<std::uint32_t> stack;
     for (std::uint32_t j = 0; j < kept.size(); ++j)
@@ -231,8 +246,11 @@ class sarsop_lower_bound {
     while (!stack.empty()) {
       const std::uint32_t j = stack.back();
       stack.pop_back();
-      for (const std::uint32_t r : successors_[j])
-        if (!kept[r]) kept[r] = 1, stack.push_back(r);
+      const plan& p = plans_[j];
+      if (p.fallback == no_alpha) continue;
+      if (!kept[p.fallback]) kept[p.fallback] = 1, stack.push_back(p.fallback);
+      for (const auto& c : p.children)
+        if (!kept[c.second]) kept[c.second] = 1, stack.push_back(c.second);
     }
   }
 
@@ -241,6 +259,13 @@ class sarsop_lower_bound {
     const auto c = alphas_[k].observed_state;
     if (c == no_observed_state) global_alphas_.push_back(k);
     else slice_alphas_[c].push_back(k);
+  }
+
+  /// α_a backed up from `p` (over `slice`'s states when there are slices, else over every state).
+  alpha_vector backup(action_index a, std::uint32_t slice, const plan& p) {
+    std::fill(alpha_for_obs_.begin(), alpha_for_obs_.end(), p.fallback);
+    for (const auto& [o, j] : p.children) alpha_for_obs_[o] = j;
+    return sliced() ? backup_over_slice(a, slice) : backup_alpha_vector(m_, a, alphas_, alpha_for_obs_, w_);
   }
 
   /// α_a over the states of `slice` (every state for no_slice). An observation's successors lie in
@@ -266,7 +291,7 @@ class sarsop_lower_bound {
 
   const M& m_;
   std::vector<alpha_vector> alphas_;
-  std::vector<std::vector<std::uint32_t>> successors_;  ///< per vector, the vectors its backup combined
+  std::vector<plan> plans_;  ///< per vector
   std::shared_ptr<const state_slices> slices_;  ///< null: vectors over every state
   real off_slice_ = 0.0;                        ///< a vector's worth off its slice: min R / (1 − γ)
   real delta_, prune_growth_;
