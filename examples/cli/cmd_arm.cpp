@@ -162,7 +162,8 @@ int run_ik(const arm_request& r) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "arm", .order = 60, .setup = [](CLI::App& app) {
+    {.name = "arm", .order = 60, .description = "Forward and inverse kinematics of the iCub arm (iKin's DH chain)",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<arm_request>();
        CLI::App* arm = app.add_subcommand("arm", "Forward and inverse kinematics of the iCub arm (iKin's DH chain)");
        arm->require_subcommand(1);

@@ -455,7 +455,10 @@ int run(const catch_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "catch", .order = 70, .setup = [](CLI::App& app) {
+    {.name = "catch", .order = 70,
+     .description = "The whole pipeline on one catch-task configuration: generate, solve, "
+                    "check, simulate, and every artefact written",
+     .setup = [](CLI::App& app) {
        auto r = std::make_shared<catch_request>();
        auto* cmd = app.add_subcommand("catch", "The whole pipeline on one catch-task configuration: generate, solve, "
                                                "check, simulate, and every artefact written");

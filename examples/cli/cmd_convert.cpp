@@ -79,7 +79,8 @@ int run(const convert_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "convert", .order = 15, .setup = [](CLI::App& app) {
+    {.name = "convert", .order = 15, .description = "Convert a model between .pomdp, .mdp and .pomdpx",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<convert_request>();
        CLI::App* cmd = app.add_subcommand("convert", "Convert a model between .pomdp, .mdp and .pomdpx");
        cmd->add_option("IN", req->in, "the input model")->required();

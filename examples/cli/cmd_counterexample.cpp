@@ -97,7 +97,8 @@ int run(const counterexample_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "counterexample", .order = 45, .setup = [](CLI::App& app) {
+    {.name = "counterexample", .order = 45, .description = "Most probable paths and a critical subsystem for a violated P<=p [ F \"label\" ] of a DTMC",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<counterexample_request>();
        CLI::App* cmd = app.add_subcommand(
            "counterexample", "Most probable paths and a critical subsystem for a violated P<=p [ F \"label\" ] of a DTMC");

@@ -188,7 +188,8 @@ void run_generate(const generate_options& o) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "generate", .order = 20, .setup = [](CLI::App& app) {
+    {.name = "generate", .order = 20, .description = "Generate a catch-task model from a JSON configuration (Domain + DDL Generator)",
+     .setup = [](CLI::App& app) {
        auto o = std::make_shared<generate_options>();
        auto* cmd = app.add_subcommand("generate", "Generate a catch-task model from a JSON configuration (Domain + DDL Generator)");
        cmd->add_option("config", o->config, "task configuration (JSON)")->required()->check(CLI::ExistingFile);

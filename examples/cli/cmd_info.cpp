@@ -174,7 +174,8 @@ int run(const info_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "info", .order = 10, .setup = [](CLI::App& app) {
+    {.name = "info", .order = 10, .description = "Describe a model file (.pomdp, .mdp, .pomdpx)",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<info_request>();
        CLI::App* cmd = app.add_subcommand("info", "Describe a model file (.pomdp, .mdp, .pomdpx)");
        cmd->add_option("MODEL", req->model, "the model file")->required();

@@ -243,7 +243,8 @@ int run_check(const check_policy_request& req) {
 }
 
 const bool registered_graph = dtplan::cli::register_command(
-    {.name = "policy-graph", .order = 46, .setup = [](CLI::App& app) {
+    {.name = "policy-graph", .order = 46, .description = "The policy graph of a POMDP policy (beliefs from b0), as .dot",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<graph_request>();
        CLI::App* cmd = app.add_subcommand("policy-graph", "The policy graph of a POMDP policy (beliefs from b0), as .dot");
        cmd->add_option("MODEL", req->model, "the POMDP (.pomdp, .pomdpx)")->required();
@@ -257,7 +258,8 @@ const bool registered_graph = dtplan::cli::register_command(
      }});
 
 const bool registered_check = dtplan::cli::register_command(
-    {.name = "check-policy", .order = 47, .setup = [](CLI::App& app) {
+    {.name = "check-policy", .order = 47, .description = "Sound bounds on P(path) or an expected reward under a POMDP policy itself",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<check_policy_request>();
        CLI::App* cmd = app.add_subcommand("check-policy", "Sound bounds on P(path) or an expected reward under a POMDP policy itself");
        cmd->add_option("MODEL", req->model, "the POMDP (.pomdp, .pomdpx)")->required();

@@ -84,7 +84,8 @@ void run(const simulate_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "simulate-task", .order = 60, .setup = [](CLI::App& app) {
+    {.name = "simulate-task", .order = 60, .description = "Run a policy on a catch task in continuous space (Policy Simulator)",
+     .setup = [](CLI::App& app) {
        auto r = std::make_shared<simulate_request>();
        auto* cmd = app.add_subcommand("simulate-task", "Run a policy on a catch task in continuous space (Policy Simulator)");
        cmd->add_option("config", r->config, "task configuration (JSON)")->required()->check(CLI::ExistingFile);

@@ -179,7 +179,8 @@ int run(const solve_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "solve", .order = 30, .setup = [](CLI::App& app) {
+    {.name = "solve", .order = 30, .description = "Solve an MDP (--mdp, or an .mdp file) or a POMDP",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<solve_request>();
        CLI::App* cmd = app.add_subcommand("solve", "Solve an MDP (--mdp, or an .mdp file) or a POMDP");
        cmd->add_option("MODEL", req->model_path, "model file (.mdp, .pomdp, .pomdpx)")->required();

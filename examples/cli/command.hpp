@@ -3,7 +3,14 @@
 // at static-initialisation time:
 //
 //   static const bool registered = dtplan::cli::register_command(
-//       {.name = "info", .order = 10, .setup = [](CLI::App& app) { ... }});
+//       {.name = "info", .order = 10, .description = "Describe a model file",
+//        .setup = [](CLI::App& app) { ... app.add_subcommand("info", "Describe a model file") ... }});
+//
+// `main` runs the setup only of the subcommand named on the command line: the others appear in
+// `dtplan --help` as bare subcommands built from name and description, so a run does not touch
+// (page in) the code that builds every other subcommand's options. `description` must be the one
+// the setup gives `add_subcommand` (main asserts it); a command without one is set up in full
+// in every run, as before.
 //
 // A subcommand's callback stores its exit status with `set_exit_status`:
 // 0 ok, 1 a property that does not hold, 2 bad input or usage. Throwing
@@ -32,6 +39,7 @@ enum exit_status : int { ok = 0, property_violated = 1, bad_input = 2, interrupt
 struct command {
   std::string name;
   int order = 100;                          ///< position in `dtplan --help`
+  std::string description{};                ///< its line in `dtplan --help`, as the setup gives it
   std::function<void(CLI::App&)> setup;     ///< adds the subcommand, its options and its callback
 };
 

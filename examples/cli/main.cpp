@@ -4,8 +4,10 @@
 #include <dtplan/core/error.hpp>
 
 #include <algorithm>
+#include <cassert>
 #include <cstdio>
 #include <exception>
+#include <string_view>
 
 int main(int argc, char** argv) {
   CLI::App app{"dtplan: decision-theoretic planning with verified safety for human-robot interaction",
@@ -14,7 +16,22 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   auto& commands = dtplan::cli::registry();
   std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
-  for (const auto& c : commands) c.setup(app);
+  // Only a subcommand named on the command line is set up with its options: the others are bare
+  // (name and description, all `dtplan --help` shows of them), so that a run does not page in the
+  // code that builds every subcommand (fault-around maps 64 KB of text per touched page). Any
+  // argument equal to a name counts, whatever its position: the top level has no option that
+  // takes a value, so the parser can enter no other subcommand than those set up in full, and the
+  // help texts, messages and exit statuses are those of the whole tool.
+  for (const auto& c : commands) {
+    bool named = false;
+    for (int i = 1; i < argc; ++i) named = named || std::string_view(argv[i]) == c.name;
+    if (named || c.description.empty()) {
+      c.setup(app);
+      assert(c.description.empty() || app.get_subcommand(c.name)->get_description() == c.description);
+    } else {
+      app.add_subcommand(c.name, c.description);
+    }
+  }
 
   dtplan::cli::install_interrupt_handler();
   try {
