@@ -10,14 +10,17 @@ target_compile_options(dtplan_cli PRIVATE -Wall -Wextra)
 # libstdc++ and libgcc linked into the tool, not loaded as shared libraries: the process then
 # neither maps libstdc++.so (its dynamic symbol tables and relocations alone are ~0.6 MB
 # resident at start-up) nor resolves its symbols, and the tool's baseline (peak RSS of
-# `dtplan --help`) drops by ~0.65 MB (benchmarks/results/2026-12-23/cli_rss/README.txt). The
+# `dtplan --help`) drops by ~0.7 MB (benchmarks/results/2026-12-23/cli_rss/README.txt). With
+# --gc-sections the linker drops the parts of libstdc++.a the tool does not use (text 5.0 ->
+# 4.4 MB), and what start-up touches lies closer: a further ~0.4 MB (no gain without the static
+# runtime, nor from -ffunction-sections on the tool's own code, so neither is used). The
 # library is header-only and the tool passes no C++ object across a shared library, so nothing
 # depends on one shared runtime; except with MPI (Open MPI's libraries may bring libstdc++.so
 # back, two runtimes in one process) and the sanitizers (their runtimes expect the shared one).
 option(DTPLAN_CLI_STATIC_RUNTIME "Link the dtplan tool with -static-libstdc++ -static-libgcc (a lower baseline memory)" ON)
 if(DTPLAN_CLI_STATIC_RUNTIME AND NOT DTPLAN_WITH_MPI AND NOT APPLE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang"
    AND NOT "${CMAKE_CXX_FLAGS} ${CMAKE_EXE_LINKER_FLAGS}" MATCHES "-fsanitize")
-  target_link_options(dtplan_cli PRIVATE -static-libstdc++ -static-libgcc)
+  target_link_options(dtplan_cli PRIVATE -static-libstdc++ -static-libgcc -Wl,--gc-sections)
 endif()
 # Unity groups: the commands of a group instantiate much the same library (the model readers
 # and writers, the checker, the solvers, CLI11), which a translation unit per command parsed
