@@ -324,7 +324,9 @@ int run(const check_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "check", .order = 40, .setup = [](CLI::App& app) {
+    {.name = "check", .order = 40,
+     .description = "Check a PCTL property of a DTMC (PRISM files, DRN, or model + policy)",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<check_request>();
        CLI::App* cmd = app.add_subcommand("check", "Check a PCTL property of a DTMC (PRISM files, DRN, or model + policy)");
        cmd->add_option("ARGS", req->positional, "MODEL.tra MODEL.lab 'PROPERTY' | MODEL.drn 'PROPERTY' | 'PROPERTY'")

@@ -78,7 +78,8 @@ int run(const simulate_request& req) {
 }
 
 const bool registered = dtplan::cli::register_command(
-    {.name = "simulate", .order = 40, .setup = [](CLI::App& app) {
+    {.name = "simulate", .order = 40, .description = "Monte-Carlo evaluation of a POMDP policy (.policy)",
+     .setup = [](CLI::App& app) {
        auto req = std::make_shared<simulate_request>();
        CLI::App* cmd = app.add_subcommand("simulate", "Monte-Carlo evaluation of a POMDP policy (.policy)");
        cmd->add_option("MODEL", req->model_path, "model file (.pomdp, .pomdpx)")->required();
