@@ -235,7 +235,7 @@ TEST_CASE("compact interval iteration: a slow-mixing chain at a tiny precision e
   check_brackets(coarse, exact, 1e-14);
 }
 
-TEST_CASE("compact interval iteration: an iteration limit keeps the bounds sound; rewards and LU as before") {
+TEST_CASE("compact interval iteration: an iteration limit keeps the bounds sound, rewards and LU as before") {
   constexpr state_index n = 30;
   const sparse_dtmc d = gamblers_ruin(n, 0.4, 0.45, 10);
   std::vector<real> exact(n + 1);
@@ -265,7 +265,7 @@ TEST_CASE("compact interval iteration: an iteration limit keeps the bounds sound
                        doctest::Contains("float storage is interval iteration's"), error);
 }
 
-TEST_CASE("dtplan check --storage: float bounds hold for the chain as read; a bad value is exit 2") {
+TEST_CASE("dtplan check --storage: float bounds hold for the chain as read, a bad value is exit 2") {
   DTPLAN_SKIP_UNLESS_BUILT(std::filesystem::exists(dtplan::test::tool()), "the dtplan tool is not built");
   using dtplan::test::quoted;
   using dtplan::test::run;
