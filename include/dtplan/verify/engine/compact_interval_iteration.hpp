@@ -84,24 +84,9 @@ template <class V, class O>
 component_outcome compact_interval_iteration(const compact_fixpoint_system<V, O>& c, std::size_t first,
                                              std::size_t last, const engine_settings& settings,
                                              std::vector<real>& lo, std::vector<real>& hi) {
-  component_outcome out{check_status::converged, 0};
-  for (std::size_t i = first; i < last; ++i) lo[i] = 0.0, hi[i] = 1.0;
-  const real target = 2 * settings.precision;
-  for (std::size_t it = 0;; ++it) {
-    if (it >= settings.max_iterations) {
-      out.status = check_status::iteration_limit;
-      return out;
-    }
-    const interval_sweep_stats st = compact_interval_sweep(c, first, last, lo.data(), hi.data());
-    ++out.iterations;
-    if (st.width <= target) return out;
-    // Both sequences at their floating-point limits: the rounding floor (or the sums' rounding) is
-    // above the precision, and more sweeps change nothing.
-    if (!st.moved) {
-      out.status = check_status::iteration_limit;
-      return out;
-    }
-  }
+  return iterate_intervals(first, last, settings, lo, hi, [&](std::size_t f, std::size_t l, real* lo_, real* hi_) {
+    return compact_interval_sweep(c, f, l, lo_, hi_);
+  });
 }
 
 /// The whole system `m`, its cyclic probability components swept on `c` (a copy of `m`): see the file
@@ -122,22 +107,10 @@ template <class V, class O>
     throw error({.message = "the compact copy does not fit the equation system", .expected = std::move(expected),
                  .found = std::move(found)});
   }
-  const bool probabilities = settings.kind == quantity_kind::probability;
-  interval_solution out;
-  out.lo.assign(m.size(), 0.0);
-  out.hi.assign(m.size(), probabilities ? 1.0 : 0.0);
-  for (std::size_t k = 0; k + 1 < m.components.size(); ++k) {
-    const std::size_t first = m.components[k], last = m.components[k + 1];
-    if (last - first == 1) {
-      solve_one_state(m, first, out.lo, out.hi);
-      continue;
-    }
-    const component_outcome o = probabilities ? compact_interval_iteration(c, first, last, settings, out.lo, out.hi)
-                                              : sound_value_iteration(m, first, last, settings, out.lo, out.hi);
-    out.status = worse(out.status, o.status);
-    out.iterations += o.iterations;
-  }
-  return out;
+  return solve_by_components(m, settings, [&](std::size_t first, std::size_t last, std::vector<real>& lo,
+                                              std::vector<real>& hi) {
+    return compact_interval_iteration(c, first, last, settings, lo, hi);
+  });
 }
 
 /// The whole system, copied with `float` entries and 32-bit offsets first when it has a cyclic component

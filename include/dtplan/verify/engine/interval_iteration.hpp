@@ -64,10 +64,11 @@ inline interval_sweep_stats interval_sweep(const fixpoint_system& m, std::size_t
   return st;
 }
 
-/// Interval iteration on rows [first, last) of a probability system (see the file comment).
-inline component_outcome interval_iteration(const fixpoint_system& m, std::size_t first, std::size_t last,
-                                            const engine_settings& settings, std::vector<real>& lo,
-                                            std::vector<real>& hi) {
+/// Interval iteration on rows [first, last), one `sweep(first, last, lo, hi)` (returning
+/// `interval_sweep_stats`) at a time from lo = 0, hi = 1: the loop every storage of the system shares.
+template <class Sweep>
+component_outcome iterate_intervals(std::size_t first, std::size_t last, const engine_settings& settings,
+                                    std::vector<real>& lo, std::vector<real>& hi, Sweep&& sweep) {
   component_outcome out{check_status::converged, 0};
   for (std::size_t i = first; i < last; ++i) lo[i] = 0.0, hi[i] = 1.0;
   const real target = 2 * settings.precision;
@@ -76,10 +77,11 @@ inline component_outcome interval_iteration(const fixpoint_system& m, std::size_
       out.status = check_status::iteration_limit;
       return out;
     }
-    const interval_sweep_stats st = interval_sweep(m, first, last, lo.data(), hi.data());
+    const interval_sweep_stats st = sweep(first, last, lo.data(), hi.data());
     ++out.iterations;
     if (st.width <= target) return out;
-    // Both sequences stuck in floating point (a precision near rounding): more sweeps change nothing.
+    // Both sequences stuck in floating point (a precision near rounding, or a float copy's rounding
+    // floor above it): more sweeps change nothing.
     if (!st.moved) {
       out.status = check_status::iteration_limit;
       return out;
@@ -87,8 +89,20 @@ inline component_outcome interval_iteration(const fixpoint_system& m, std::size_
   }
 }
 
-/// The whole system, component by component (see the file comment).
-[[nodiscard]] inline interval_solution interval_iteration(const fixpoint_system& m, const engine_settings& settings) {
+/// Interval iteration on rows [first, last) of a probability system (see the file comment).
+inline component_outcome interval_iteration(const fixpoint_system& m, std::size_t first, std::size_t last,
+                                            const engine_settings& settings, std::vector<real>& lo,
+                                            std::vector<real>& hi) {
+  return iterate_intervals(first, last, settings, lo, hi, [&](std::size_t f, std::size_t l, real* lo_, real* hi_) {
+    return interval_sweep(m, f, l, lo_, hi_);
+  });
+}
+
+/// The whole system, component by component, sinks first: a one-state component exactly, a larger one
+/// of probabilities by `probability_component(first, last, lo, hi)`, of rewards by sound value iteration.
+template <class ProbabilityComponent>
+[[nodiscard]] interval_solution solve_by_components(const fixpoint_system& m, const engine_settings& settings,
+                                                    ProbabilityComponent&& probability_component) {
   const bool probabilities = settings.kind == quantity_kind::probability;
   interval_solution out;
   out.lo.assign(m.size(), 0.0);
@@ -99,12 +113,20 @@ inline component_outcome interval_iteration(const fixpoint_system& m, std::size_
       solve_one_state(m, first, out.lo, out.hi);
       continue;
     }
-    const component_outcome o = probabilities ? interval_iteration(m, first, last, settings, out.lo, out.hi)
+    const component_outcome o = probabilities ? probability_component(first, last, out.lo, out.hi)
                                               : sound_value_iteration(m, first, last, settings, out.lo, out.hi);
     out.status = worse(out.status, o.status);
     out.iterations += o.iterations;
   }
   return out;
+}
+
+/// The whole system, component by component (see the file comment).
+[[nodiscard]] inline interval_solution interval_iteration(const fixpoint_system& m, const engine_settings& settings) {
+  return solve_by_components(m, settings, [&](std::size_t first, std::size_t last, std::vector<real>& lo,
+                                              std::vector<real>& hi) {
+    return interval_iteration(m, first, last, settings, lo, hi);
+  });
 }
 
 }  // namespace dtplan::engine
